@@ -1,0 +1,18 @@
+configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/app/version.h @ONLY)
+
+add_library(rt_app STATIC cli_options.cpp render_job.cpp)
+target_include_directories(rt_app PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(rt_app PUBLIC rt_engine CLI11::CLI11 PRIVATE rt_warnings)
+target_compile_definitions(rt_app PUBLIC RT_DEFAULT_SCENE="${CMAKE_SOURCE_DIR}/scenes/cornell_box.gltf")
+
+add_executable(rendertool main.cpp)
+target_link_libraries(rendertool PRIVATE rt_app rt_warnings)
+
+if(RT_BUILD_BENCH)
+    file(GLOB RT_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+    if(RT_BENCH_SOURCES)
+        find_package(embree 3 CONFIG REQUIRED)
+        add_executable(rendertool-bench ${RT_BENCH_SOURCES})
+        target_link_libraries(rendertool-bench PRIVATE rt_app embree Threads::Threads rt_warnings)
+    endif()
+endif()

@@ -1,0 +1,36 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Test binaries find the shared scenes and the project's own fixtures through these definitions.
+set(RT_TEST_DEFS RT_SOURCE_DIR="${CMAKE_SOURCE_DIR}" RT_SHARED_SCENES_DIR="${CMAKE_SOURCE_DIR}/../shared/scenes"
+    RT_RENDERTOOL_EXE="$<TARGET_FILE:rendertool>")
+
+file(GLOB RT_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+add_library(rt_test_support STATIC ${RT_TEST_SUPPORT})
+target_link_libraries(rt_test_support PUBLIC rt_engine GTest::gtest)
+target_compile_definitions(rt_test_support PUBLIC ${RT_TEST_DEFS})
+
+# unit: CPU only, no device.
+file(GLOB RT_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+add_executable(rt_unit_tests ${RT_UNIT_TESTS})
+target_link_libraries(rt_unit_tests PRIVATE rt_scene rt_io rt_test_support GTest::gtest_main rt_warnings)
+add_dependencies(rt_unit_tests rendertool)
+gtest_discover_tests(rt_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# gpu: each pass against a CPU reference on the default device, validation layer on.
+file(GLOB RT_GPU_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gpu/*.cpp)
+add_executable(rt_gpu_tests ${RT_GPU_TESTS})
+target_link_libraries(rt_gpu_tests PRIVATE rt_engine rt_test_support GTest::gtest rt_warnings)
+gtest_discover_tests(rt_gpu_tests PROPERTIES LABELS gpu DISCOVERY_TIMEOUT 60)
+
+# image: whole renders compared with reference EXRs.
+file(GLOB RT_IMAGE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/image/*.cpp)
+if(RT_IMAGE_TESTS)
+    add_executable(rt_image_tests ${RT_IMAGE_TESTS})
+    target_link_libraries(rt_image_tests PRIVATE rt_engine rt_test_support GTest::gtest rt_warnings)
+    gtest_discover_tests(rt_image_tests PROPERTIES LABELS image DISCOVERY_TIMEOUT 60)
+endif()
+
+if(RT_BUILD_FUZZERS)
+    add_subdirectory(fuzz)
+endif()
