@@ -37,7 +37,7 @@ CliParseResult parseCommandLine(int argc, char** argv, CliOptions& o) {
 
     const std::string scene = "Scene", rendering = "Rendering", output = "Output", device = "Device",
                       diagnostics = "Diagnostics";
-    app.add_option("scene", o.scenePath, "glTF 2.0 scene (.gltf or .glb); without one, the default job runs")
+    app.add_option("--scene,scene", o.scenePath, "glTF 2.0 scene (.gltf or .glb); without one, the default job runs")
         ->group(scene)
         ->check(CLI::ExistingFile);
 

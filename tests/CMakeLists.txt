@@ -21,6 +21,7 @@ gtest_discover_tests(rt_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 file(GLOB RT_GPU_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gpu/*.cpp)
 add_executable(rt_gpu_tests ${RT_GPU_TESTS})
 target_link_libraries(rt_gpu_tests PRIVATE rt_engine rt_test_support GTest::gtest rt_warnings)
+add_dependencies(rt_gpu_tests rendertool)
 gtest_discover_tests(rt_gpu_tests PROPERTIES LABELS gpu DISCOVERY_TIMEOUT 60)
 
 # image: whole renders compared with reference EXRs.

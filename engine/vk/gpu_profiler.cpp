@@ -31,12 +31,10 @@ void GpuProfiler::reset(VkCommandBuffer cmd) {
 }
 
 std::string GpuProfiler::currentPath() const {
-    std::string path;
-    for (size_t index : open_) {
-        if (index == SIZE_MAX) continue;
-        path += (path.empty() ? "" : "/") + scopes_[index].name;
-    }
-    return path;
+    // Scopes store their full path, so the innermost timed one names the whole nesting.
+    for (auto it = open_.rbegin(); it != open_.rend(); ++it)
+        if (*it != SIZE_MAX) return scopes_[*it].name;
+    return {};
 }
 
 void GpuProfiler::begin(VkCommandBuffer cmd, std::string_view name) {

@@ -1,0 +1,100 @@
+// End to end through the rendertool binary: a real render to EXR with metadata and JSON timings under the
+// validation layer, and the no-device error.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "engine/io/exr_image.h"
+
+namespace {
+
+struct RunResult {
+    int exitCode;
+    std::string output;
+};
+
+RunResult run(const std::string& prefix, const std::string& args) {
+    std::string command = prefix + " " + std::string(RT_RENDERTOOL_EXE) + " " + args + " 2>&1";
+    FILE* pipe = popen(command.c_str(), "r");
+    std::string output;
+    std::array<char, 4096> buffer;
+    while (size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe)) output.append(buffer.data(), n);
+    int status = pclose(pipe);
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+std::filesystem::path tempDir(const char* tag) {
+    auto dir = std::filesystem::temp_directory_path() / (std::string("rt-run-") + tag + "-" + std::to_string(::getpid()));
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    return dir;
+}
+
+TEST(RendertoolRun, RendersTheDefaultJobWithMetadataAndTimings) {
+    auto dir = tempDir("default");
+    auto exr = dir / "out.exr";
+    auto json = dir / "timings.json";
+    auto r = run("XDG_CACHE_HOME=" + dir.string(), "--validation --width 40 --height 24 --spp 2 -o " + exr.string() +
+                                                       " --timings-json " + json.string());
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    EXPECT_EQ(r.output.find("validation:"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("frame/"), std::string::npos) << "stage table printed:\n" << r.output;
+
+    rt::ExrMetadata meta;
+    rt::RgbaImage image = rt::readExr(exr, &meta);
+    EXPECT_EQ(image.width, 40);
+    EXPECT_EQ(image.height, 24);
+    std::map<std::string, std::string> attributes(meta.begin(), meta.end());
+    EXPECT_NE(attributes["rendertool/version"].find("commit"), std::string::npos);
+    EXPECT_FALSE(attributes["rendertool/device"].empty());
+    EXPECT_EQ(attributes["rendertool/option/spp"], "2");
+
+    std::ifstream in(json);
+    nlohmann::json report = nlohmann::json::parse(in);
+    EXPECT_EQ(report["tool"], "rendertool");
+    EXPECT_FALSE(report["device"]["name"].get<std::string>().empty());
+    EXPECT_EQ(report["options"]["width"], "40");
+    bool sawGpuStage = false, sawPipelines = false;
+    for (const auto& stage : report["stages"]) {
+        sawGpuStage |= stage["source"] == "gpu" && stage["total_ms"].get<double>() > 0;
+        sawPipelines |= stage["name"] == "setup/pipelines";
+    }
+    EXPECT_TRUE(sawGpuStage && sawPipelines) << report.dump(1);
+    // The pipeline cache landed in the user cache directory, keyed by device and driver.
+    bool cacheFile = false;
+    for (const auto& e : std::filesystem::recursive_directory_iterator(dir))
+        cacheFile |= e.path().filename().string().rfind("pipelines-", 0) == 0;
+    EXPECT_TRUE(cacheFile);
+    // Only the outputs remain: no temporary siblings.
+    for (const auto& e : std::filesystem::directory_iterator(dir))
+        EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
+    std::filesystem::remove_all(dir);
+}
+
+TEST(RendertoolRun, SameSeedGivesTheSameImage) {
+    auto dir = tempDir("seed");
+    std::string common = "-q --no-pipeline-cache --width 16 --height 16 --spp 3 ";
+    ASSERT_EQ(run("", common + "--seed 5 -o " + (dir / "a.exr").string()).exitCode, 0);
+    ASSERT_EQ(run("", common + "--seed 5 -o " + (dir / "b.exr").string()).exitCode, 0);
+    ASSERT_EQ(run("", common + "--seed 6 -o " + (dir / "c.exr").string()).exitCode, 0);
+    EXPECT_EQ(rt::readExr(dir / "a.exr").rgba, rt::readExr(dir / "b.exr").rgba);
+    EXPECT_NE(rt::readExr(dir / "a.exr").rgba, rt::readExr(dir / "c.exr").rgba);
+    std::filesystem::remove_all(dir);
+}
+
+TEST(RendertoolRun, NoVulkanDriverIsOneSentenceWithTheFix) {
+    auto dir = tempDir("nodriver");
+    auto r = run("VK_DRIVER_FILES=/nonexistent/icd.json VK_ICD_FILENAMES=/nonexistent/icd.json",
+                 "-q -o " + (dir / "x.exr").string());
+    EXPECT_EQ(r.exitCode, 1) << r.output;
+    EXPECT_NE(r.output.find("mesa-vulkan-drivers"), std::string::npos) << r.output;
+    EXPECT_TRUE(std::filesystem::is_empty(dir));
+    std::filesystem::remove_all(dir);
+}
+
+}  // namespace
