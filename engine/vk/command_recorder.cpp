@@ -47,6 +47,11 @@ void CommandRecorder::bind(const ComputePipeline& pipeline) {
     boundWorkgroupSize_ = pipeline.workgroupSize();
 }
 
+void CommandRecorder::bindSet(VkDescriptorSet set, uint32_t setIndex) {
+    if (!boundLayout_) throw std::logic_error("descriptor set bound before any pipeline was bound");
+    vkCmdBindDescriptorSets(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, boundLayout_, setIndex, 1, &set, 0, nullptr);
+}
+
 void CommandRecorder::pushConstants(const void* data, uint32_t bytes) {
     if (!boundLayout_) throw std::logic_error("push constants recorded before any pipeline was bound");
     vkCmdPushConstants(cmd_, boundLayout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, bytes, data);

@@ -24,6 +24,8 @@ public:
     const Context& context() const { return ctx_; }
 
     void bind(const ComputePipeline& pipeline);
+    // Binds a descriptor set (texel buffers, images) at `setIndex` of the bound pipeline's layout.
+    void bindSet(VkDescriptorSet set, uint32_t setIndex = 0);
     void pushConstants(const void* data, uint32_t bytes);
     template <class T>
     void push(const T& constants) {

@@ -149,6 +149,7 @@ DeviceInfo describeDevice(VkPhysicalDevice pd, uint32_t index) {
     info.maxMemoryAllocationSize = props11.maxMemoryAllocationSize;
     info.maxComputeWorkGroupCountX = p.limits.maxComputeWorkGroupCount[0];
     info.maxComputeWorkGroupInvocations = p.limits.maxComputeWorkGroupInvocations;
+    info.maxTexelBufferElements = p.limits.maxTexelBufferElements;
     info.maxComputeSharedMemoryBytes = p.limits.maxComputeSharedMemorySize;
     info.timestampPeriodNs = p.limits.timestampPeriod;
 

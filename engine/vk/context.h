@@ -34,6 +34,7 @@ struct DeviceInfo {
     uint64_t maxMemoryAllocationSize = 0;
     uint32_t maxComputeWorkGroupCountX = 0;
     uint32_t maxComputeWorkGroupInvocations = 0;
+    uint32_t maxTexelBufferElements = 0;
     uint32_t maxComputeSharedMemoryBytes = 0;
     float timestampPeriodNs = 0;
     uint32_t timestampValidBits = 0;

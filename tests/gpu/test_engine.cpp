@@ -202,3 +202,32 @@ TEST_F(EngineTest, ValidationLayerIsActiveAndReportsMisuse) {
 
 }  // namespace
 }  // namespace rt
+
+#include "engine/vk/descriptors.h"
+
+namespace rt {
+namespace {
+
+TEST_F(EngineTest, TexelBufferViewsAreReadableThroughABindingSet) {
+    const uint32_t count = 777;
+    std::vector<float> values(count * 4);
+    for (size_t i = 0; i < values.size(); ++i) values[i] = float(i) * 0.5f - 3.0f;
+    Buffer source(ctx(), values.size() * 4, MemoryUsage::DeviceLocal, "test/texels",
+                  VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT);
+    source.upload(values);
+    Buffer out(ctx(), values.size() * 4, MemoryUsage::DeviceLocal, "test/texels-out");
+    TexelBufferView view(ctx(), source, VK_FORMAT_R32G32B32A32_SFLOAT, 16, "test/texels-view");
+    BindingSet set(ctx(), {{0, BindingKind::UniformTexelBuffer}}, "test/texels-set");
+    set.writeTexelBuffer(0, view);
+    ComputePipeline pipeline(ctx(), PipelineDesc{"test/texel_fetch", 64, sizeof(gpu::FillPatternPush), {}, {set.layout()}});
+    CommandRecorder rec(ctx());
+    rec.bind(pipeline);
+    rec.bindSet(set.set());
+    rec.push(gpu::FillPatternPush{out.address(), 0, count, 0});
+    rec.dispatchThreads(count);
+    rec.submitAndWait();
+    EXPECT_EQ(out.download<float>(values.size()), values);
+}
+
+}  // namespace
+}  // namespace rt
