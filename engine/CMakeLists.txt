@@ -1,10 +1,6 @@
 # rt_scene and rt_io never see Vulkan, so their tests need no device. rt_engine is everything on the GPU.
 file(GLOB RT_SCENE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scene/*.cpp)
 list(REMOVE_ITEM RT_SCENE_SOURCES)
-if(NOT RT_SCENE_SOURCES)  # while the loader is being written
-    file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/empty_scene.cpp "")
-    set(RT_SCENE_SOURCES ${CMAKE_CURRENT_BINARY_DIR}/empty_scene.cpp)
-endif()
 add_library(rt_scene STATIC ${RT_SCENE_SOURCES})
 target_include_directories(rt_scene PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(rt_scene PUBLIC glm::glm TinyGLTF::TinyGLTF PRIVATE rt_warnings)
