@@ -1,0 +1,79 @@
+#pragma once
+// How the GPU BVH is built (issue 5): the hierarchy builder, the Morton code width, the centre point of a
+// triangle and the leaf size. The parse helpers back rendertool's --bvh, --morton-bits, --centroid and
+// --max-leaf-size options and throw std::invalid_argument naming the accepted values.
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+namespace rt {
+
+enum class BuilderKind {
+    SplitList,  // the seed's split-list construction: markers, compaction, stable sort by level
+    Karras,     // Karras 2012: one thread per inner node
+};
+
+enum class CentroidKind {
+    Barycenter,  // (a + b + c) / 3
+    BBox,        // the centre of the triangle's box
+};
+
+struct BuildOptions {
+    BuilderKind builder = BuilderKind::Karras;
+    uint32_t mortonBits = 30;  // 30 (k = 10) or 63 (k = 21)
+    // The box centre by default: it gives about 8% lower SAH cost than the barycentre on the generated
+    // sphere scenes (thin pole triangles' barycentres sit off their boxes' centres), on a par with Embree's
+    // Morton builder, which uses box centres too (docs/bvh.md).
+    CentroidKind centroid = CentroidKind::BBox;
+    // Subtrees of at most this many triangles become one leaf (1 = the seed's one triangle per leaf).
+    uint32_t maxLeafSize = 1;
+};
+
+inline BuilderKind parseBuilderKind(std::string_view text) {
+    if (text == "split-list") return BuilderKind::SplitList;
+    if (text == "karras") return BuilderKind::Karras;
+    throw std::invalid_argument("--bvh must be split-list or karras, not '" + std::string(text) + "'");
+}
+
+inline uint32_t parseMortonBits(std::string_view text) {
+    if (text == "30") return 30;
+    if (text == "63") return 63;
+    throw std::invalid_argument("--morton-bits must be 30 or 63, not '" + std::string(text) + "'");
+}
+
+inline CentroidKind parseCentroidKind(std::string_view text) {
+    if (text == "barycenter") return CentroidKind::Barycenter;
+    if (text == "bbox") return CentroidKind::BBox;
+    throw std::invalid_argument("--centroid must be barycenter or bbox, not '" + std::string(text) + "'");
+}
+
+inline uint32_t parseMaxLeafSize(std::string_view text) {
+    uint64_t value = 0;
+    bool ok = !text.empty() && text.size() <= 4;
+    for (char c : text) {
+        if (c < '0' || c > '9') ok = false;
+        value = value * 10 + static_cast<uint64_t>(c - '0');
+    }
+    if (!ok || value < 1 || value > 64)
+        throw std::invalid_argument("--max-leaf-size must be an integer in 1..64, not '" + std::string(text) +
+                                    "'");
+    return static_cast<uint32_t>(value);
+}
+
+inline std::string toString(BuilderKind kind) {
+    return kind == BuilderKind::SplitList ? "split-list" : "karras";
+}
+inline std::string toString(CentroidKind kind) {
+    return kind == CentroidKind::BBox ? "bbox" : "barycenter";
+}
+
+// Throws std::invalid_argument for values the builder does not support (checked before any GPU work).
+inline void validate(const BuildOptions& options) {
+    if (options.mortonBits != 30 && options.mortonBits != 63)
+        throw std::invalid_argument("--morton-bits must be 30 or 63");
+    if (options.maxLeafSize < 1 || options.maxLeafSize > 64)
+        throw std::invalid_argument("--max-leaf-size must be in 1..64");
+}
+
+}  // namespace rt

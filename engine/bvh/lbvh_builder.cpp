@@ -1,0 +1,289 @@
+#include "engine/bvh/lbvh_builder.h"
+
+#include <algorithm>
+#include <cstddef>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "engine/bvh/gpu_scene_geometry.h"
+#include "engine/bvh/split_list_hierarchy.h"
+#include "engine/passes/bounds_pass.h"
+#include "engine/passes/karras_hierarchy_pass.h"
+#include "engine/passes/lbvh_boxes_pass.h"
+#include "engine/passes/lbvh_collapse_pass.h"
+#include "engine/passes/lbvh_layout_pass.h"
+#include "engine/passes/morton_codes_pass.h"
+#include "engine/prims/prefix_scan.h"
+#include "engine/prims/radix_sort.h"
+#include "engine/vk/buffer.h"
+#include "engine/vk/command_recorder.h"
+#include "engine/vk/context.h"
+
+namespace rt {
+
+struct LbvhBuilder::Impl {
+    Impl(const Context& c, const BuildOptions& o)
+        : ctx(c), bounds(c), morton(c, o.mortonBits), karras(c, o.mortonBits), boxes(c), layout(c), sort(c) {
+        if (o.builder == BuilderKind::SplitList) splitList.emplace(c, o.mortonBits);
+        if (o.maxLeafSize > 1) {
+            scan.emplace(c);
+            collapse.emplace(c);
+        }
+    }
+
+    const Context& ctx;
+    BoundsPass bounds;
+    MortonCodesPass morton;
+    KarrasHierarchyPass karras;
+    LbvhBoxesPass boxes;
+    LbvhLayoutPass layout;
+    RadixSort sort;
+    std::optional<SplitListHierarchy> splitList;
+    std::optional<PrefixScan> scan;  // --max-leaf-size > 1 only
+    std::optional<LbvhCollapsePass> collapse;
+
+    uint32_t capacity = 0;
+    bool reserved = false;
+    uint32_t triangleCount = 0;  // of the last recorded build
+    Buffer header, primBoxes, centroids;
+    Buffer keys, primIds, keysAlt, primIdsAlt, sortScratch;
+    Buffer buildNodes, leafParents, visitCounts;
+    Buffer nodes, parents;
+    // --max-leaf-size > 1: the full tree that bvh/collapse reduces into nodes/parents.
+    Buffer treeNodes, treeParents, ranges, keep, newIds, scanScratch;
+
+    std::vector<Buffer*> all() {
+        return {&header,      &primBoxes,  &centroids,   &keys,        &primIds,    &keysAlt, &primIdsAlt,
+                &sortScratch, &buildNodes, &leafParents, &visitCounts, &nodes,      &parents, &treeNodes,
+                &treeParents, &ranges,     &keep,        &newIds,      &scanScratch};
+    }
+};
+
+LbvhBuilder::LbvhBuilder(const Context& ctx, const BuildOptions& options) : options_(options) {
+    validate(options_);
+    impl_ = std::make_unique<Impl>(ctx, options_);
+}
+
+LbvhBuilder::~LbvhBuilder() = default;
+
+void LbvhBuilder::reserve(uint32_t triangleCount) {
+    Impl& m = *impl_;
+    if (m.reserved && triangleCount <= m.capacity) return;
+    if (triangleCount > (1u << 30))
+        throw std::invalid_argument("the GPU LBVH build supports up to 2^30 triangles, not " +
+                                    std::to_string(triangleCount));
+    const uint64_t n = std::max(triangleCount, 1u);
+    const uint64_t inner = std::max<uint64_t>(n - 1, 1);
+    const uint64_t keyBytes = options_.mortonBits == 30 ? 4 : 8;
+    const uint64_t deviceBytes = m.ctx.info().deviceLocalBytes();
+    uint64_t need = 48 + n * (32 + 16 + 2 * keyBytes + 8 + 4) + inner * (24 + 4 + 64 + 4) +
+                    (options_.maxLeafSize > 1 ? inner * (64 + 4 + 8 + 4 + 4) : 0) +
+                    m.sort.scratchBytes(static_cast<uint32_t>(n));
+    if (m.splitList) need += m.splitList->requiredBytes(static_cast<uint32_t>(n), m.sort);
+    if (deviceBytes > 0 && need > deviceBytes)
+        throw std::runtime_error(
+            "the " + toString(options_.builder) + " BVH build of " + std::to_string(n) + " triangles with " +
+            std::to_string(options_.mortonBits) + "-bit codes needs " + std::to_string(need >> 20) +
+            " MiB of device memory; the device has " + std::to_string(deviceBytes >> 20) + " MiB");
+    // Release the old set first so that growing never holds two sets at once.
+    for (Buffer* b : m.all()) *b = Buffer();
+    const Context& ctx = m.ctx;
+    const auto local = MemoryUsage::DeviceLocal;
+    m.header = Buffer(ctx, sizeof(gpu::BvhBuildHeader), local, "bvh/header");
+    m.primBoxes = Buffer(ctx, n * sizeof(gpu::BvhBox), local, "bvh/prim-boxes");
+    m.centroids = Buffer(ctx, n * 16, local, "bvh/centroids");
+    m.keys = Buffer(ctx, n * keyBytes, local, "bvh/keys");
+    m.primIds = Buffer(ctx, n * 4, local, "bvh/prim-ids");
+    m.keysAlt = Buffer(ctx, n * keyBytes, local, "bvh/keys-alt");
+    m.primIdsAlt = Buffer(ctx, n * 4, local, "bvh/prim-ids-alt");
+    m.sortScratch = Buffer(ctx, std::max<uint64_t>(m.sort.scratchBytes(static_cast<uint32_t>(n)), 16), local,
+                           "bvh/sort-scratch");
+    m.buildNodes = Buffer(ctx, inner * sizeof(gpu::BvhBuildNode), local, "bvh/build-nodes");
+    m.leafParents = Buffer(ctx, n * 4, local, "bvh/leaf-parents");
+    m.visitCounts = Buffer(ctx, inner * 4, local, "bvh/visit-counts");
+    m.nodes = Buffer(ctx, inner * sizeof(gpu::BvhNode), local, "bvh/nodes");
+    m.parents = Buffer(ctx, inner * 4, local, "bvh/parents");
+    if (options_.maxLeafSize > 1) {
+        m.treeNodes = Buffer(ctx, inner * sizeof(gpu::BvhNode), local, "bvh/collapse/tree-nodes");
+        m.treeParents = Buffer(ctx, inner * 4, local, "bvh/collapse/tree-parents");
+        m.ranges = Buffer(ctx, inner * 8, local, "bvh/collapse/ranges");
+        m.keep = Buffer(ctx, inner * 4, local, "bvh/collapse/keep");
+        m.newIds = Buffer(ctx, inner * 4, local, "bvh/collapse/new-ids");
+        m.scanScratch =
+            Buffer(ctx, std::max<uint64_t>(m.scan->scratchBytes(static_cast<uint32_t>(inner)), 16), local,
+                   "bvh/collapse/scan-scratch");
+    }
+    if (m.splitList) m.splitList->reserve(static_cast<uint32_t>(n), m.sort);
+    m.capacity = static_cast<uint32_t>(n);
+    m.reserved = true;
+}
+
+void LbvhBuilder::record(CommandRecorder& rec, const GpuSceneGeometry& geometry) {
+    record(rec, geometry.positions.address(), geometry.triangles.address(), geometry.triangleCount);
+}
+
+void LbvhBuilder::record(CommandRecorder& rec, VkDeviceAddress positions, VkDeviceAddress triangles,
+                         uint32_t triangleCount) {
+    reserve(triangleCount);
+    Impl& m = *impl_;
+    m.triangleCount = triangleCount;
+    const uint32_t n = triangleCount;
+    auto bvhScope = rec.scope("bvh");
+    {
+        auto scope = rec.scope("bounds");
+        // Identity elements of the ordered-key min/max reduction (lib/aabb.glsl).
+        rec.fill(m.header, 0xFFFFFFFFu, offsetof(gpu::BvhBuildHeader, sceneMinKey), 16);
+        rec.fill(m.header, 0u, offsetof(gpu::BvhBuildHeader, sceneMaxKey), 32);  // and the root fields
+        rec.barrier();
+        m.bounds.record(
+            rec, gpu::BvhBoundsPush{positions, triangles, m.primBoxes.address(), m.centroids.address(),
+                                    m.header.address(), n,
+                                    options_.centroid == CentroidKind::BBox ? gpu::kBvhCentroidBBox
+                                                                            : gpu::kBvhCentroidBarycenter});
+        rec.barrier();
+    }
+    {
+        auto scope = rec.scope("morton");
+        m.morton.record(rec, gpu::BvhMortonPush{m.centroids.address(), m.header.address(), m.keys.address(),
+                                                m.primIds.address(), n, 0});
+        rec.barrier();
+    }
+    // RadixSort opens its own "sort" scope, so the stage reads bvh/sort. The codes' bits above mortonBits
+    // are 0 and need no pass: 4 passes for 30-bit codes, 8 for 63-bit ones, both ending in keys/primIds.
+    RadixSortResult sorted =
+        m.sort.record(rec,
+                      RadixSortBuffers{DeviceSpan(m.keys), DeviceSpan(m.primIds), DeviceSpan(m.keysAlt),
+                                       DeviceSpan(m.primIdsAlt)},
+                      options_.mortonBits == 30 ? KeyWidth::Bits32 : KeyWidth::Bits64, options_.mortonBits,
+                      ElementCount::fromHost(n), DeviceSpan(m.sortScratch));
+    if (sorted.inAlternate) throw std::logic_error("LbvhBuilder expects the sorted codes back in bvh/keys");
+    recordTree(rec, n);
+}
+
+void LbvhBuilder::recordFromSortedCodes(CommandRecorder& rec, uint32_t triangleCount) {
+    Impl& m = *impl_;
+    if (!m.reserved || triangleCount > m.capacity)
+        throw std::logic_error("LbvhBuilder::recordFromSortedCodes: reserve() the triangle count first");
+    m.triangleCount = triangleCount;
+    auto bvhScope = rec.scope("bvh");
+    recordTree(rec, triangleCount);
+}
+
+void LbvhBuilder::recordTree(CommandRecorder& rec, uint32_t n) {
+    Impl& m = *impl_;
+    const bool collapse = options_.maxLeafSize > 1 && n >= 2;
+    // With --max-leaf-size > 1, layout and boxes fill the full tree and bvh/collapse writes the result.
+    const Buffer& treeNodes = collapse ? m.treeNodes : m.nodes;
+    const Buffer& treeParents = collapse ? m.treeParents : m.parents;
+    {
+        auto scope = rec.scope("hierarchy");
+        if (n >= 2) {
+            if (m.splitList) {
+                m.splitList->record(rec, m.sort, m.keys.address(), n, m.buildNodes.address(),
+                                    m.header.address());
+            } else {
+                m.karras.record(rec, gpu::BvhKarrasPush{m.keys.address(), m.buildNodes.address(),
+                                                        m.header.address(), n, 0});
+                rec.barrier();
+            }
+        }
+    }
+    {
+        // Both builders converge here: the traversal layout's node ids and parent links.
+        auto scope = rec.scope("layout");
+        m.layout.record(
+            rec, gpu::BvhLayoutPush{m.buildNodes.address(), m.header.address(), m.primBoxes.address(),
+                                    m.nodes.address(), treeParents.address(), m.leafParents.address(),
+                                    collapse ? m.ranges.address() : 0, collapse ? m.keep.address() : 0, n,
+                                    collapse ? options_.maxLeafSize : 1});
+        if (n >= 2) rec.fill(m.visitCounts, 0u, 0, uint64_t(n - 1) * 4);
+        // The node count when nothing is collapsed (bvh/collapse's scan overwrites it otherwise).
+        rec.fill(m.header, std::max(n, 2u) - 1, offsetof(gpu::BvhBuildHeader, nodeCount), 4);
+        rec.barrier();
+    }
+    {
+        auto scope = rec.scope("boxes");
+        if (n >= 2) {
+            m.boxes.record(
+                rec, gpu::BvhBoxesPush{m.primBoxes.address(), m.primIds.address(), treeParents.address(),
+                                       m.leafParents.address(), treeNodes.address(), m.visitCounts.address(),
+                                       m.header.address(), n, 0});
+            rec.barrier();
+        }
+    }
+    if (collapse) {
+        auto scope = rec.scope("collapse");
+        const uint32_t inner = n - 1;
+        m.scan->record(rec, DeviceSpan(m.keep), DeviceSpan(m.newIds), ElementCount::fromHost(inner),
+                       ScanMode::Exclusive, DeviceSpan(m.scanScratch),
+                       m.header.address() + offsetof(gpu::BvhBuildHeader, nodeCount));
+        m.collapse->record(rec, gpu::BvhCollapsePush{m.treeNodes.address(), m.treeParents.address(),
+                                                     m.ranges.address(), m.keep.address(), m.newIds.address(),
+                                                     m.nodes.address(), m.parents.address(), n, 0});
+        rec.barrier();
+    }
+}
+
+Bvh LbvhBuilder::bvh() const {
+    const Impl& m = *impl_;
+    Bvh b;
+    if (!m.reserved) return b;
+    b.nodes = m.nodes.address();
+    b.nodeCountAddress = m.header.address() + offsetof(gpu::BvhBuildHeader, nodeCount);
+    b.primIndices = m.primIds.address();
+    b.parents = m.parents.address();
+    b.triangleCount = m.triangleCount;
+    b.nodeCount = std::max(m.triangleCount, 2u) - 1;
+    b.maxDepth = std::min(b.nodeCount, options_.mortonBits + 32);
+    return b;
+}
+
+BvhHost LbvhBuilder::download() const {
+    const Impl& m = *impl_;
+    if (!m.reserved) throw std::logic_error("LbvhBuilder::download before any build");
+    Bvh b = bvh();
+    uint32_t nodeCount = 0;
+    m.header.download(&nodeCount, 4, offsetof(gpu::BvhBuildHeader, nodeCount));
+    if (nodeCount == 0 || nodeCount > b.nodeCount)
+        throw std::logic_error("LbvhBuilder::download: the build reported " + std::to_string(nodeCount) +
+                               " nodes");
+    BvhHost host;
+    host.nodes = m.nodes.download<gpu::BvhNode>(nodeCount);
+    host.parents = m.parents.download<uint32_t>(nodeCount);
+    host.primIndices = m.primIds.download<uint32_t>(b.triangleCount);
+    return host;
+}
+
+uint64_t LbvhBuilder::deviceBytes() const {
+    const Impl& m = *impl_;
+    if (!m.reserved) return 0;
+    uint64_t sum = 0;
+    for (const Buffer* b : impl_->all()) sum += b->sizeBytes();
+    if (m.splitList) sum += m.splitList->deviceBytes();
+    return sum;
+}
+
+uint64_t LbvhBuilder::bvhBytes() const {
+    Bvh b = bvh();
+    return uint64_t(b.nodeCount) * sizeof(gpu::BvhNode) + uint64_t(b.triangleCount) * 4;
+}
+
+Buffer& LbvhBuilder::primBoxes() const {
+    return impl_->primBoxes;
+}
+Buffer& LbvhBuilder::centroids() const {
+    return impl_->centroids;
+}
+Buffer& LbvhBuilder::sortedKeys() const {
+    return impl_->keys;
+}
+Buffer& LbvhBuilder::sortedPrimIds() const {
+    return impl_->primIds;
+}
+Buffer& LbvhBuilder::header() const {
+    return impl_->header;
+}
+
+}  // namespace rt

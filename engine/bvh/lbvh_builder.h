@@ -1,0 +1,83 @@
+#pragma once
+// The GPU BVH build of issue 5, as the renderer uses it: triangle boxes and centre points with the scene
+// box (bvh/bounds), Morton codes (bvh/morton), the radix sort of (code, triangle id) (bvh/sort), the
+// hierarchy by the seed's split list or by Karras 2012 (bvh/hierarchy), its renumbering into the
+// traversal layout of shaders/shared/bvh_node.h (bvh/layout) and that layout's boxes, bottom-up
+// (bvh/boxes); with --max-leaf-size > 1, subtrees that small become leaves (bvh/collapse). record() only
+// records: the whole build is part of the caller's single submit, and the CPU reads nothing back in between.
+// LbvhBuilder owns every buffer of the build, the result's included; a later record() overwrites it.
+#include <vulkan/vulkan.h>
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "engine/bvh/build_options.h"
+#include "engine/bvh/bvh_host.h"
+
+namespace rt {
+
+class Buffer;
+class CommandRecorder;
+class Context;
+struct GpuSceneGeometry;
+
+// The built BVH as traversal shaders read it (valid after the submit that recorded the build).
+struct Bvh {
+    VkDeviceAddress nodes = 0;        // nodeCount gpu::BvhNode (bvh_node.h); node kBvhRootIndex is the root
+    VkDeviceAddress primIndices = 0;  // triangleCount uint: the triangle id of each leaf slot
+    VkDeviceAddress parents = 0;  // nodeCount uint: parent | kBvhParentRightBit, kBvhInvalidIndex at the root
+    uint32_t nodeCount = 0;       // max(triangleCount - 1, 1): the node slots (all used when maxLeafSize = 1)
+    VkDeviceAddress nodeCountAddress = 0;  // uint: the nodes in use (fewer after a --max-leaf-size collapse)
+    uint32_t triangleCount = 0;
+    // Upper bound on the inner nodes of any root-to-leaf path, for sizing traversal stacks: the common
+    // prefix of the index-augmented codes grows by at least one bit per level (mortonBits + 32 of them).
+    uint32_t maxDepth = 0;
+};
+
+class LbvhBuilder {
+public:
+    LbvhBuilder(const Context& ctx, const BuildOptions& options);
+    ~LbvhBuilder();
+    LbvhBuilder(const LbvhBuilder&) = delete;
+    LbvhBuilder& operator=(const LbvhBuilder&) = delete;
+
+    // Sizes every buffer for up to triangleCount triangles (record() calls it; growing reallocates).
+    void reserve(uint32_t triangleCount);
+
+    void record(CommandRecorder& rec, const GpuSceneGeometry& geometry);
+    // positions: one vec4 per vertex (xyz used); triangles: three uint vertex indices per triangle.
+    void record(CommandRecorder& rec, VkDeviceAddress positions, VkDeviceAddress triangles,
+                uint32_t triangleCount);
+    // Stages 4 and 5 only (bvh/hierarchy, bvh/layout, bvh/boxes), from sorted codes and triangle ids the
+    // caller has put into sortedKeys() and sortedPrimIds() and boxes in primBoxes(): lets tests feed
+    // hand-made codes (duplicates, all equal) to both hierarchy builders. Call reserve() first.
+    void recordFromSortedCodes(CommandRecorder& rec, uint32_t triangleCount);
+
+    Bvh bvh() const;
+    // The result on the host (after the submit), for validation, SAH cost and the CPU ray test.
+    BvhHost download() const;
+
+    const BuildOptions& options() const { return options_; }
+    // Every buffer the builder holds, i.e. its peak device memory during a build (the scene excluded).
+    uint64_t deviceBytes() const;
+    // What traversal keeps: nodes and primIndices.
+    uint64_t bvhBytes() const;
+
+    // Intermediates, for tests and the bench (writable for recordFromSortedCodes).
+    Buffer& primBoxes() const;      // gpu::BvhBox per triangle
+    Buffer& centroids() const;      // vec4 per triangle
+    Buffer& sortedKeys() const;     // uint (30-bit) or uint64 (63-bit) codes, ascending
+    Buffer& sortedPrimIds() const;  // triangle id of each sorted code (= Bvh::primIndices)
+    Buffer& header() const;         // gpu::BvhBuildHeader
+
+private:
+    // bvh/hierarchy, bvh/layout, bvh/boxes and (maxLeafSize > 1) bvh/collapse.
+    void recordTree(CommandRecorder& rec, uint32_t triangleCount);
+
+    struct Impl;
+    BuildOptions options_;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace rt

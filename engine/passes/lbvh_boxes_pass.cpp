@@ -1,0 +1,28 @@
+#include "engine/passes/lbvh_boxes_pass.h"
+
+#include "engine/vk/command_recorder.h"
+#include "engine/vk/context.h"
+
+namespace rt {
+namespace {
+
+// See shaders/bvh/lbvh_boxes.comp: llvmpipe must not see a memory barrier in divergent code.
+uint32_t divergentBarriers(const Context& ctx) {
+    return ctx.info().driverName == "llvmpipe" ? 0u : 1u;
+}
+
+}  // namespace
+
+LbvhBoxesPass::LbvhBoxesPass(const Context& ctx)
+    : pipeline_(ctx, PipelineDesc{"bvh/lbvh_boxes",
+                                  gpu::kBvhWorkgroupSize,
+                                  sizeof(gpu::BvhBoxesPush),
+                                  {divergentBarriers(ctx)}}) {}
+
+void LbvhBoxesPass::record(CommandRecorder& rec, const gpu::BvhBoxesPush& push) const {
+    rec.bind(pipeline_);
+    rec.push(push);
+    rec.dispatchThreads(push.primCount);
+}
+
+}  // namespace rt

@@ -1,0 +1,24 @@
+#pragma once
+// bvh/morton: Morton codes of the centre points, 30 or 63 bits (shaders/bvh/morton_codes.comp).
+#include <cstdint>
+
+#include "engine/vk/pipeline.h"
+#include "shaders/shared/bvh_build.h"
+
+namespace rt {
+
+class CommandRecorder;
+class Context;
+
+class MortonCodesPass {
+public:
+    MortonCodesPass(const Context& ctx, uint32_t mortonBits);
+    // Binds, pushes and dispatches one thread per triangle; the caller owns the buffers, the barriers and the
+    // timing scope.
+    void record(CommandRecorder& rec, const gpu::BvhMortonPush& push) const;
+
+private:
+    ComputePipeline pipeline_;
+};
+
+}  // namespace rt

@@ -1,0 +1,44 @@
+#pragma once
+// Exclusive and inclusive prefix sums of uint32 (wrapping) over 0 to 2^31 elements, with the count from the
+// host or from the GPU: a multi-level reduce-then-scan (reduce each 2048-element tile to one sum, scan the
+// sums the same way, add them back), never decoupled look-back, so no work-group waits for another.
+// Barrier contract: see engine/prims/prims_common.h. Timing scope: "scan".
+#include "engine/prims/prims_common.h"
+#include "engine/vk/pipeline.h"
+
+namespace rt {
+
+class CommandRecorder;
+class Context;
+
+enum class ScanMode { Exclusive, Inclusive };
+
+class PrefixScan {
+public:
+    explicit PrefixScan(const Context& ctx);
+
+    // Scratch for up to maxCount elements: about maxCount / 512 bytes, 0 when one tile holds them all.
+    VkDeviceSize scratchBytes(uint32_t maxCount) const;
+
+    // output[i] = input[0] + ... + input[i-1] (Exclusive) or + input[i] (Inclusive) for i < count.
+    // output may be input itself (in place); other overlaps are not allowed. When totalAddress is not 0, the
+    // sum of all `count` elements is written there (a uint32; 0 for an empty input).
+    void record(CommandRecorder& rec, DeviceSpan input, DeviceSpan output, ElementCount count, ScanMode mode,
+                DeviceSpan scratch, VkDeviceAddress totalAddress = 0) const;
+
+    // Building blocks for primitives that replace level 0 of the scan with their own kernel
+    // (StreamCompaction): the level plan for a count, and the scan of levels 1..top in scratch after level 0
+    // has been reduced into level 1 by recordReduceLevel0. Both end with a barrier.
+    prims_detail::ScanLevels levels(uint32_t maxCount) const;
+    void recordReduceLevel0(CommandRecorder& rec, const prims_detail::ScanLevels& levels, VkDeviceAddress input,
+                            const ElementCount& count, bool normalize, const DeviceSpan& scratch) const;
+    void recordUpperLevels(CommandRecorder& rec, const prims_detail::ScanLevels& levels, const ElementCount& count,
+                           const DeviceSpan& scratch, VkDeviceAddress totalAddress) const;
+
+private:
+    prims_detail::PrimsShape shape_;
+    ComputePipeline reduce_;
+    ComputePipeline downsweep_;
+};
+
+}  // namespace rt

@@ -1,0 +1,117 @@
+#include "engine/prims/radix_sort.h"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+#include "engine/vk/command_recorder.h"
+#include "engine/vk/context.h"
+#include "shaders/shared/prims.h"
+
+namespace rt {
+namespace {
+
+// Scratch layout: the histogram length for device counts, the digit histograms, then their scan's scratch.
+constexpr VkDeviceSize kHistogramCountBytes = 256;
+
+uint32_t chunksFor(uint32_t count, uint32_t chunkSize) { return count / chunkSize + (count % chunkSize != 0 ? 1 : 0); }
+
+}  // namespace
+
+RadixSort::RadixSort(const Context& ctx, RadixRanking ranking) : scan_(ctx), shape_(prims_detail::sortShape(ctx)) {
+    prims_detail::requirePinnedSubgroupSize(ctx, "RadixSort");
+    if (ranking != RadixRanking::Auto) shape_.matchWithShuffles = ranking == RadixRanking::Shuffles;
+    setup_ = ComputePipeline(ctx, PipelineDesc{"prims/radix_setup", ctx.subgroupSize(), sizeof(gpu::RadixSetupPush)});
+    for (uint32_t words = 1; words <= 2; ++words) {
+        std::vector<uint32_t> spec = {shape_.rows, words, shape_.matchWithShuffles ? 1u : 0u};
+        histogram_[words - 1] = ComputePipeline(
+            ctx, PipelineDesc{"prims/radix_histogram", shape_.workgroupSize(), sizeof(gpu::RadixPush), spec});
+        scatter_[words - 1] = ComputePipeline(
+            ctx, PipelineDesc{"prims/radix_scatter", shape_.workgroupSize(), sizeof(gpu::RadixPush), spec});
+    }
+}
+
+VkDeviceSize RadixSort::scratchBytes(uint32_t maxCount) const {
+    uint32_t histogramLength = chunksFor(maxCount, shape_.chunkSize()) * gpu::kRadixBuckets;
+    return kHistogramCountBytes + prims_detail::alignUp(VkDeviceSize(histogramLength) * 4, 256) +
+           scan_.scratchBytes(histogramLength);
+}
+
+RadixSortResult RadixSort::record(CommandRecorder& rec, const RadixSortBuffers& buffers, KeyWidth width,
+                                  uint32_t keyBits, ElementCount count, DeviceSpan scratch) const {
+    requireCount(count, "RadixSort");
+    const uint32_t keyWords = static_cast<uint32_t>(width);
+    if (keyBits > 32 * keyWords)
+        throw std::logic_error("RadixSort: " + std::to_string(keyBits) + " key bits in " +
+                               std::to_string(32 * keyWords) + "-bit keys");
+    const uint32_t n = count.capacity();
+    VkDeviceSize keyBytes = VkDeviceSize(n) * 4 * keyWords;
+    requireSpan(buffers.keys, keyBytes, "RadixSort", "keys");
+    requireSpan(buffers.values, VkDeviceSize(n) * 4, "RadixSort", "values");
+    requireSpan(buffers.keysAlt, keyBytes, "RadixSort", "keysAlt");
+    requireSpan(buffers.valuesAlt, VkDeviceSize(n) * 4, "RadixSort", "valuesAlt");
+    requireSpan(scratch, scratchBytes(n), "RadixSort", "the scratch");
+
+    const uint32_t passes = passCount(keyBits);
+    const bool alternate = passes % 2 == 1;
+    RadixSortResult result{alternate ? buffers.keysAlt : buffers.keys, alternate ? buffers.valuesAlt : buffers.values,
+                           alternate};
+    auto scope = rec.scope("sort");
+    const uint32_t maxChunks = chunksFor(n, shape_.chunkSize());
+    if (passes == 0 || maxChunks == 0) {
+        rec.barrier();
+        return result;
+    }
+    const uint32_t maxHistogram = maxChunks * gpu::kRadixBuckets;
+    const uint64_t workgroups = (maxChunks + shape_.subgroups - 1) / shape_.subgroups;
+    DeviceSpan histogramCount = scratch.subspan(0, 4);
+    DeviceSpan histogram = scratch.subspan(kHistogramCountBytes, VkDeviceSize(maxHistogram) * 4);
+    VkDeviceSize scanOffset = kHistogramCountBytes + prims_detail::alignUp(VkDeviceSize(maxHistogram) * 4, 256);
+    DeviceSpan scanScratch = scratch.subspan(scanOffset, scratch.sizeBytes - scanOffset);
+
+    // The histogram scan needs its own length: known here for a host count, computed on the GPU otherwise.
+    ElementCount scanCount = ElementCount::fromHost(chunksFor(count.host, shape_.chunkSize()) * gpu::kRadixBuckets);
+    if (count.onDevice()) {
+        gpu::RadixSetupPush setup{count.device, histogramCount.address, count.max, shape_.chunkSize()};
+        rec.bind(setup_);
+        rec.push(setup);
+        rec.dispatch(1);
+        rec.barrier();
+        scanCount = ElementCount::fromDevice(histogramCount.address, maxHistogram);
+    }
+
+    const ComputePipeline& histogramPipeline = histogram_[keyWords - 1];
+    const ComputePipeline& scatterPipeline = scatter_[keyWords - 1];
+    for (uint32_t pass = 0; pass < passes; ++pass) {
+        bool fromAlt = pass % 2 == 1;
+        gpu::RadixPush push{};
+        push.keysIn = (fromAlt ? buffers.keysAlt : buffers.keys).address;
+        push.valuesIn = (fromAlt ? buffers.valuesAlt : buffers.values).address;
+        push.keysOut = (fromAlt ? buffers.keys : buffers.keysAlt).address;
+        push.valuesOut = (fromAlt ? buffers.values : buffers.valuesAlt).address;
+        push.histogram = histogram.address;
+        push.countAddress = count.device;
+        push.hostCount = count.host;
+        push.maxCount = count.max;
+        push.shift = pass * gpu::kRadixBits;
+        push.digitBits = std::min(gpu::kRadixBits, keyBits - pass * gpu::kRadixBits);
+        {
+            auto stage = rec.scope("histogram");
+            rec.bind(histogramPipeline);
+            rec.push(push);
+            rec.dispatchGroups(workgroups);
+            rec.barrier();
+        }
+        scan_.record(rec, histogram, histogram, scanCount, ScanMode::Exclusive, scanScratch);
+        {
+            auto stage = rec.scope("scatter");
+            rec.bind(scatterPipeline);
+            rec.push(push);
+            rec.dispatchGroups(workgroups);
+            rec.barrier();
+        }
+    }
+    return result;
+}
+
+}  // namespace rt

@@ -1,0 +1,66 @@
+#pragma once
+// Stable LSD radix sort of key-value pairs: 32- or 64-bit keys, uint32 values, only the low `keyBits` key
+// bits (ceil(keyBits / 8) passes of 8-bit digits: a 30-bit Morton code takes 4, a 63-bit one 8). Each pass
+// is reduce-then-scan (Merrill & Grimshaw 2011): digit histograms per chunk (2048 keys owned by one
+// subgroup), one PrefixScan of them, then a scatter that ranks keys stably inside each chunk with
+// subgroup ballots or shuffles. No work-group waits for another, no subgroup waits for another, and nothing
+// assumes a subgroup size: it is a specialization constant (lavapipe 8, NVIDIA 32, AMD 64).
+// Stability is part of the contract: pairs with equal key bits keep their input order.
+// Barrier contract: see engine/prims/prims_common.h. Timing scope: "sort", with "histogram", "scan" and
+// "scatter" inside.
+#include "engine/prims/prefix_scan.h"
+#include "engine/prims/prims_common.h"
+#include "engine/vk/pipeline.h"
+
+namespace rt {
+
+class CommandRecorder;
+class Context;
+
+// The pairs and their ping-pong partners, each with room for count.capacity() elements. Pass p reads
+// (keys, values) when p is even and (keysAlt, valuesAlt) when odd, and writes the other pair.
+struct RadixSortBuffers {
+    DeviceSpan keys;       // the input; holds the result when passCount(keyBits) is even
+    DeviceSpan values;
+    DeviceSpan keysAlt;    // holds the result when passCount(keyBits) is odd; contents on entry are ignored
+    DeviceSpan valuesAlt;
+};
+
+// How the scatter ranks equal digits within a row of a subgroup (shaders/prims/radix_scatter.comp). Auto
+// picks shuffles on subgroups of at most 16 lanes (a vector permute on lavapipe) and ballots on wider ones;
+// tests force each path so both stay covered on any device.
+enum class RadixRanking { Auto, Ballots, Shuffles };
+
+struct RadixSortResult {
+    DeviceSpan keys;
+    DeviceSpan values;
+    bool inAlternate = false;  // the result is in keysAlt / valuesAlt
+};
+
+class RadixSort {
+public:
+    explicit RadixSort(const Context& ctx, RadixRanking ranking = RadixRanking::Auto);
+
+    static uint32_t passCount(uint32_t keyBits) { return (keyBits + 7) / 8; }
+    static bool resultInAlternate(uint32_t keyBits) { return passCount(keyBits) % 2 == 1; }
+
+    // Scratch for up to maxCount pairs: the digit histograms (about maxCount / 8 uint32) and their scan.
+    VkDeviceSize scratchBytes(uint32_t maxCount) const;
+    // Keys per chunk (one subgroup's share of a pass): the histogram holds 256 counters per chunk.
+    uint32_t chunkSize() const { return shape_.chunkSize(); }
+    bool ranksWithShuffles() const { return shape_.matchWithShuffles; }
+
+    // Sorts count pairs by key bits [0, keyBits) (1..32 for Bits32, 1..64 for Bits64; 0 leaves the input as
+    // it is). Key bits at or above keyBits are carried along but do not take part in the order.
+    RadixSortResult record(CommandRecorder& rec, const RadixSortBuffers& buffers, KeyWidth width, uint32_t keyBits,
+                           ElementCount count, DeviceSpan scratch) const;
+
+private:
+    PrefixScan scan_;
+    prims_detail::SortShape shape_;
+    ComputePipeline setup_;
+    ComputePipeline histogram_[2];  // by key words - 1
+    ComputePipeline scatter_[2];
+};
+
+}  // namespace rt

@@ -1,0 +1,41 @@
+#version 460
+// Upsweep of one LSD radix-sort pass (reduce-then-scan: Merrill & Grimshaw, "High Performance and Scalable
+// Radix Sorting", 2011, sec. 4; no work-group ever waits for another, as lavapipe requires).
+// The unit of work is a chunk: kRows rows of kSubgroupSize consecutive keys owned by one subgroup, so a
+// subgroup never synchronizes with the others in its workgroup (kSubgroups independent chunks share a
+// dispatch). Each subgroup counts its chunk's digits with shared-memory atomics in its own 256 counters.
+// Contract: reads keysIn[0 .. n); writes histogram[d * chunkCount + c] for every digit d and chunk c.
+#extension GL_GOOGLE_include_directive : require
+#include "shared/prims.h"
+#include "lib/common.glsl"
+#include "lib/prims_count.glsl"
+
+layout(constant_id = 2) const uint kRows = 64;
+layout(constant_id = 3) const uint kKeyWords = 1;
+layout(push_constant, scalar) uniform Push { RadixPush pc; };
+
+#include "lib/prims_radix.glsl"
+
+const uint kSubgroups = kWorkgroupSize / kSubgroupSize;
+shared uint sCounts[kSubgroups * kRadixBuckets];
+
+void main() {
+    const uint chunkSize = kRows * kSubgroupSize;
+    uint n = primCount(pc.countAddress, pc.hostCount, pc.maxCount);
+    uint chunkCount = divCeil(n, chunkSize);
+    uint chunk = linearGroupIndex() * kSubgroups + gl_SubgroupID;
+    if (chunk >= chunkCount) return;  // uniform per subgroup
+    uint lane = gl_SubgroupInvocationID;
+    uint counts = gl_SubgroupID * kRadixBuckets;
+    [[unroll]] for (uint r = 0u; r < kRadixBuckets / kSubgroupSize; ++r) sCounts[counts + r * kSubgroupSize + lane] = 0u;
+    subgroupBarrier();
+    uint first = chunk * chunkSize + lane;
+    uint last = min(n, (chunk + 1u) * chunkSize);
+    for (uint idx = first; idx < last; idx += kSubgroupSize) atomicAdd(sCounts[counts + keyDigit(loadKey(pc.keysIn, idx))], 1u);
+    subgroupBarrier();
+    UintArray histogram = UintArray(pc.histogram);
+    [[unroll]] for (uint r = 0u; r < kRadixBuckets / kSubgroupSize; ++r) {
+        uint d = r * kSubgroupSize + lane;
+        histogram.v[d * chunkCount + chunk] = sCounts[counts + d];
+    }
+}

@@ -1,0 +1,100 @@
+#version 460
+// Downsweep of one LSD radix-sort pass (see radix_histogram.comp): moves each key-value pair of a chunk to
+// its digit's running offset, which starts at histogram[digit * chunkCount + chunk] (the exclusive scan of
+// the digit counts, digit-major, done between the two kernels).
+// Stable ranking: a chunk is visited in rows of kSubgroupSize consecutive keys, so (row, lane) is input
+// order. Within a row, each lane counts the lanes below it with the same digit and learns whether it is
+// the last one; the last lane of each digit advances that digit's offset (in shared memory, private to
+// the subgroup) for the next row. Two ways to find equal digits, chosen by kMatchWithShuffles:
+//  - ballots: one subgroupBallot per digit bit narrows the lanes with an equal digit (the "warp-level
+//    multisplit" of Ashkiani et al., "GPU Multisplit", PPoPP 2016, sec. 4); uvec4 ballots work up to 128
+//    lanes; cost 8 ballots per row whatever the subgroup size, the right choice on 32- and 64-wide GPUs.
+//  - shuffles: kSubgroupSize - 1 rotations compare every lane with every other; on lavapipe a shuffle is
+//    one vector permute while a ballot is a loop over the lanes, so this is ~4x cheaper at 8 lanes.
+// Contract: reads keysIn/valuesIn[0 .. n) and the scanned histogram; writes keysOut/valuesOut[0 .. n).
+#extension GL_GOOGLE_include_directive : require
+#extension GL_KHR_shader_subgroup_ballot : require
+#extension GL_KHR_shader_subgroup_shuffle : require
+#include "shared/prims.h"
+#include "lib/common.glsl"
+#include "lib/prims_count.glsl"
+
+layout(constant_id = 2) const uint kRows = 64;
+layout(constant_id = 3) const uint kKeyWords = 1;
+layout(constant_id = 4) const uint kMatchWithShuffles = 0;
+layout(push_constant, scalar) uniform Push { RadixPush pc; };
+
+#include "lib/prims_radix.glsl"
+
+const uint kSubgroups = kWorkgroupSize / kSubgroupSize;
+// sOffsets[s * kRadixBuckets + d]: where subgroup s writes its next key with digit d.
+shared uint sOffsets[kSubgroups * kRadixBuckets];
+
+// For this lane's digit among the valid lanes: how many lower lanes share it, and whether no higher lane does.
+void matchDigit(uint digit, bool valid, out uint rank, out bool isLast) {
+    uint lane = gl_SubgroupInvocationID;
+    if (kMatchWithShuffles != 0u) {
+        uint mine = valid ? digit : 0xFFFFFFFFu;  // invalid lanes match nothing valid
+        rank = 0u;
+        uint above = 0u;
+        [[unroll]] for (uint j = 1u; j < kSubgroupSize; ++j) {
+            uint other = (lane + j) & (kSubgroupSize - 1u);
+            bool same = subgroupShuffle(mine, other) == mine;
+            rank += (same && other < lane) ? 1u : 0u;
+            above += (same && other > lane) ? 1u : 0u;
+        }
+        isLast = above == 0u;
+    } else {
+        uvec4 peers = subgroupBallot(valid);
+        [[unroll]] for (uint b = 0u; b < kRadixBits; ++b) {
+            bool bit = ((digit >> b) & 1u) != 0u;
+            uvec4 votes = subgroupBallot(bit);
+            peers &= bit ? votes : ~votes;
+        }
+        rank = subgroupBallotExclusiveBitCount(peers);
+        isLast = rank + 1u == subgroupBallotBitCount(peers);
+    }
+}
+
+void main() {
+    const uint chunkSize = kRows * kSubgroupSize;
+    uint n = primCount(pc.countAddress, pc.hostCount, pc.maxCount);
+    uint chunkCount = divCeil(n, chunkSize);
+    uint chunk = linearGroupIndex() * kSubgroups + gl_SubgroupID;
+    if (chunk >= chunkCount) return;  // uniform per subgroup
+    uint lane = gl_SubgroupInvocationID;
+    uint offsets = gl_SubgroupID * kRadixBuckets;
+    UintArray histogram = UintArray(pc.histogram);
+    [[unroll]] for (uint r = 0u; r < kRadixBuckets / kSubgroupSize; ++r) {
+        uint d = r * kSubgroupSize + lane;
+        sOffsets[offsets + d] = histogram.v[d * chunkCount + chunk];
+    }
+    subgroupBarrier();
+
+    uint rowStart = chunk * chunkSize;
+    uint rowEnd = min(n, rowStart + chunkSize);
+    for (; rowStart < rowEnd; rowStart += kSubgroupSize) {
+        uint idx = rowStart + lane;
+        bool valid = idx < rowEnd;
+        uvec2 key = uvec2(0u);
+        uint value = 0u;
+        if (valid) {
+            key = loadKey(pc.keysIn, idx);
+            value = UintArray(pc.valuesIn).v[idx];
+        }
+        uint digit = keyDigit(key);
+        uint rank;
+        bool isLast;
+        matchDigit(digit, valid, rank, isLast);
+        uint pos = sOffsets[offsets + digit] + rank;
+        // Every lane has read its digit's offset before the last lane of each digit advances it, and the
+        // advance is visible to the next row.
+        subgroupBarrier();
+        if (valid && isLast) sOffsets[offsets + digit] = pos + 1u;
+        subgroupBarrier();
+        if (valid) {
+            storeKey(pc.keysOut, pos, key);
+            UintArray(pc.valuesOut).v[pos] = value;
+        }
+    }
+}

@@ -1,0 +1,49 @@
+#version 460
+// Scan step of the reduce-then-scan prefix sum (see scan_reduce.comp): each tile scans its elements and adds
+// its offset, the exclusive scan of the tile sums one level up. The top level is a single tile with no
+// offsets; it also writes the grand total to pc.totalAddress when that is non-zero.
+// Each invocation owns kItemsPerThread consecutive elements ("blocked" arrangement): it sums them serially,
+// one workgroup scan combines the per-invocation sums, and it writes its own elements back, so
+// input == output (in place) is safe. Contract: reads input[0 .. len) and offsets[0 .. tiles), writes
+// output[0 .. len), exclusive or inclusive (kScanInclusive).
+#extension GL_GOOGLE_include_directive : require
+#include "shared/prims.h"
+#include "lib/common.glsl"
+#include "lib/prims_count.glsl"
+#include "lib/scan.glsl"
+
+layout(constant_id = 2) const uint kItemsPerThread = 8;
+layout(push_constant, scalar) uniform Push { ScanPush pc; };
+
+void main() {
+    const uint tileSize = kWorkgroupSize * kItemsPerThread;
+    uint n = levelLength(primCount(pc.countAddress, pc.hostCount, pc.maxCount), pc.level, tileSize);
+    uint tile = linearGroupIndex();
+    // Tile 0 always runs so that the top level writes a total of 0 for an empty input.
+    if (tile >= max(divCeil(n, tileSize), 1u)) return;
+    bool inclusive = (pc.flags & kScanInclusive) != 0u;
+    bool normalize = (pc.flags & kScanNormalize) != 0u;
+    UintArray src = UintArray(pc.src);
+    uint first = tile * tileSize + gl_LocalInvocationIndex * kItemsPerThread;
+    uint values[kItemsPerThread];
+    uint sum = 0u;
+    [[unroll]] for (uint i = 0u; i < kItemsPerThread; ++i) {
+        uint idx = first + i;
+        uint x = idx < n ? src.v[idx] : 0u;
+        x = normalize ? min(x, 1u) : x;
+        values[i] = x;
+        sum += x;
+    }
+    uint total;
+    uint prefix = workgroupExclusiveAdd(sum, total);
+    if (pc.offsets != 0ul) prefix += UintArray(pc.offsets).v[tile];
+    UintArray dst = UintArray(pc.dst);
+    [[unroll]] for (uint i = 0u; i < kItemsPerThread; ++i) {
+        uint idx = first + i;
+        uint before = prefix;
+        prefix += values[i];
+        if (idx < n) dst.v[idx] = inclusive ? prefix : before;
+    }
+    if (pc.offsets == 0ul && pc.totalAddress != 0ul && gl_LocalInvocationIndex == 0u)
+        UintArray(pc.totalAddress).v[0] = total;
+}

@@ -1,0 +1,171 @@
+// Layouts shared by the GPU BVH build passes (shaders/bvh/*.comp, engine/passes/*_pass.cpp) and
+// sequenced by engine/bvh/lbvh_builder: the intermediate tree both hierarchy builders emit, the build
+// header and one push-constant block per pass. The traversal layout they converge to is bvh_node.h.
+#ifndef RT_SHARED_BVH_BUILD_H
+#define RT_SHARED_BVH_BUILD_H
+#include "prelude.h"
+
+RT_GPU_BEGIN
+
+// Every BVH pass uses 256 invocations: on llvmpipe fewer, larger work-groups measured 15-25% faster than
+// 64 in the hierarchy and box passes (fewer work-group launches); GPUs do not mind either way.
+RT_GPU_CONST kBvhWorkgroupSize = 256;
+RT_GPU_CONST kBvhReduceWorkgroupSize = 256;
+// Child references in BvhBuildNode: kBvhLeafFlag | sorted position for a leaf, else a builder node id.
+RT_GPU_CONST kBvhLeafFlag = 0x80000000u;
+RT_GPU_CONST kBvhCentroidBarycenter = 0u;
+RT_GPU_CONST kBvhCentroidBBox = 1u;
+// Specialization constant id 2 of every pass that reads Morton codes: 30 (uint keys) or 63 (uint64 keys).
+RT_GPU_CONST kBvhSpecMortonBits = 2u;
+// Specialization constant id 2 of bvh/lbvh_boxes: 1 = memory barriers in divergent code (all but llvmpipe).
+RT_GPU_CONST kBvhSpecDivergentBarriers = 2u;
+
+// A triangle's box (w unused, 0).
+struct BvhBox {
+    vec4 lo;
+    vec4 hi;
+};
+
+// One inner node of the binary radix tree, indexed by a builder-specific id in [0, n - 2]:
+// Karras 2012 uses the index of one end of the node's range (root = 0); the split list uses the split
+// position (root = wherever it falls). bvh/layout maps both to the split-position order of bvh_node.h.
+struct BvhBuildNode {
+    uint left;    // child reference (see kBvhLeafFlag)
+    uint right;
+    uint parent;  // builder id of the parent, kBvhInvalidIndex (bvh_node.h) at the root
+    uint split;   // the node splits the sorted order between positions split and split + 1
+    uint first;   // the node covers sorted positions [first, last]
+    uint last;
+};
+
+// Device-side build state, one per build, written and read only by the passes.
+struct BvhBuildHeader {
+    uvec4 sceneMinKey;  // ordered-uint keys (see lib/aabb.glsl) of the scene box; filled 0xFFFFFFFF first
+    uvec4 sceneMaxKey;  // filled 0 first; xyz used
+    uint rootNode;      // builder id of the root, set by the hierarchy pass
+    uint rootSplit;     // split position of the root: its bvh_node.h id is swapped with 0
+    uint treeHeight;    // inner nodes on the longest root-to-leaf path, set by bvh/boxes
+    uint nodeCount;     // nodes left after bvh/collapse (--max-leaf-size > 1), set by its scan
+};
+
+struct BvhBoundsPush {
+    RtDeviceAddress positions;  // vec4 per vertex (xyz used)
+    RtDeviceAddress triangles;  // 3 uint vertex indices per triangle
+    RtDeviceAddress primBoxes;  // out: BvhBox per triangle
+    RtDeviceAddress centroids;  // out: vec4 per triangle (xyz = centre point, w = 0)
+    RtDeviceAddress header;     // atomicMin/atomicMax into sceneMinKey/sceneMaxKey
+    uint primCount;
+    uint centroidMode;  // kBvhCentroidBarycenter or kBvhCentroidBBox
+};
+
+struct BvhMortonPush {
+    RtDeviceAddress centroids;  // vec4 per triangle
+    RtDeviceAddress header;     // reads the scene box
+    RtDeviceAddress keys;       // out: uint or uint64 Morton code per triangle
+    RtDeviceAddress primIds;    // out: identity, the sort's values
+    uint primCount;
+    uint pad0;
+};
+
+struct BvhKarrasPush {
+    RtDeviceAddress keys;        // sorted Morton codes
+    RtDeviceAddress buildNodes;  // out: n - 1 BvhBuildNode
+    RtDeviceAddress header;      // out: rootNode, rootSplit
+    uint primCount;
+    uint pad0;
+};
+
+struct BvhSplitMarkersPush {
+    RtDeviceAddress keys;   // sorted Morton codes
+    RtDeviceAddress flags;  // out: 3k uint per adjacent pair, slot 3k i + (h - 1) = marker <i, h>
+    uint primCount;
+    uint pad0;
+};
+
+struct BvhSplitArgsPush {
+    RtDeviceAddress markerCount;  // uint, written by the compaction
+    RtDeviceAddress args;         // out: VkDispatchIndirectCommand for max(markerCount, n) threads
+    uint primCount;
+    uint groupSize;   // workgroup size of the indirectly dispatched passes
+    uint maxGroupsX;  // maxComputeWorkGroupCount[0]
+    uint pad0;
+};
+
+struct BvhSplitUnpackPush {
+    RtDeviceAddress slots;        // compacted slot numbers of the markers
+    RtDeviceAddress markerCount;  // uint
+    RtDeviceAddress levels;       // out: h of each marker (the sort key)
+    RtDeviceAddress pairs;        // out: i of each marker (the sort value)
+};
+
+struct BvhSplitNodesPush {
+    RtDeviceAddress keys;         // sorted Morton codes
+    RtDeviceAddress levels;       // markers sorted by level: the level of each
+    RtDeviceAddress pairs;        // ... and the pair index i of each
+    RtDeviceAddress markerCount;  // uint
+    RtDeviceAddress buildNodes;   // out: n - 1 BvhBuildNode, id = split position
+    RtDeviceAddress header;       // out: rootNode, rootSplit
+    uint primCount;
+    uint pad0;
+};
+
+struct BvhLayoutPush {
+    RtDeviceAddress buildNodes;
+    RtDeviceAddress header;       // reads rootSplit
+    RtDeviceAddress primBoxes;    // for the tree of one triangle
+    RtDeviceAddress nodes;        // out (n < 2 only): nodes[0]
+    RtDeviceAddress parents;      // out: max(n - 1, 1) uint, bvh_node.h parent | kBvhParentRightBit
+    RtDeviceAddress leafParents;  // out: n uint, the same for each leaf
+    RtDeviceAddress ranges;       // out when maxLeafSize > 1: uvec2 (first, last) per bvh_node.h id
+    RtDeviceAddress keep;         // out when maxLeafSize > 1: 1 = stays a node, 0 = collapses into a leaf
+    uint primCount;
+    uint maxLeafSize;
+};
+
+struct BvhBoxesPush {
+    RtDeviceAddress primBoxes;    // BvhBox per triangle (original order)
+    RtDeviceAddress primIds;      // sorted position -> triangle id
+    RtDeviceAddress parents;      // from bvh/layout
+    RtDeviceAddress leafParents;  // from bvh/layout
+    RtDeviceAddress nodes;        // out: every child slot of the n - 1 BvhNode
+    RtDeviceAddress visitCounts;  // n - 1 uint, zeroed before the pass
+    RtDeviceAddress header;       // out: treeHeight
+    uint primCount;
+    uint pad0;
+};
+
+// bvh/collapse (--max-leaf-size > 1): subtrees of at most maxLeafSize triangles become leaves.
+struct BvhCollapsePush {
+    RtDeviceAddress nodes;      // the full tree, filled by bvh/boxes
+    RtDeviceAddress parents;    // its parents
+    RtDeviceAddress ranges;     // uvec2 (first, last) per node
+    RtDeviceAddress keep;       // 1 = stays a node
+    RtDeviceAddress newIds;     // exclusive prefix sum of keep: each kept node's id in the result
+    RtDeviceAddress outNodes;   // out: header.nodeCount BvhNode
+    RtDeviceAddress outParents; // out: their parents
+    uint primCount;
+    uint pad0;
+};
+
+RT_GPU_END
+
+#ifdef __cplusplus
+static_assert(sizeof(rt::gpu::BvhBox) == 32);
+static_assert(sizeof(rt::gpu::BvhBuildNode) == 24);
+static_assert(sizeof(rt::gpu::BvhBuildHeader) == 48);
+static_assert(sizeof(rt::gpu::BvhBoundsPush) == 48);
+static_assert(sizeof(rt::gpu::BvhMortonPush) == 40);
+static_assert(sizeof(rt::gpu::BvhKarrasPush) == 32);
+static_assert(sizeof(rt::gpu::BvhSplitMarkersPush) == 24);
+static_assert(sizeof(rt::gpu::BvhSplitArgsPush) == 32);
+static_assert(sizeof(rt::gpu::BvhSplitUnpackPush) == 32);
+static_assert(sizeof(rt::gpu::BvhSplitNodesPush) == 56);
+static_assert(sizeof(rt::gpu::BvhBoxesPush) == 64);
+static_assert(sizeof(rt::gpu::BvhLayoutPush) == 72);
+static_assert(sizeof(rt::gpu::BvhCollapsePush) == 64);
+#else
+layout(buffer_reference, scalar, buffer_reference_align = 16) buffer BvhBoxArray { BvhBox v[]; };
+layout(buffer_reference, scalar, buffer_reference_align = 4) buffer BvhBuildNodeArray { BvhBuildNode v[]; };
+layout(buffer_reference, scalar, buffer_reference_align = 16) buffer BvhBuildHeaderRef { BvhBuildHeader h; };
+#endif
+#endif

@@ -1,0 +1,282 @@
+// The whole GPU BVH build (engine/bvh/lbvh_builder) against the CPU reference (engine/bvh/cpu_lbvh):
+// boxes, centre points and scene box, Morton codes, the sorted order, both hierarchy builders node for
+// node, the tree invariants, degenerate scenes, the stage scopes, and closest hits on random rays.
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <map>
+#include <memory>
+#include <random>
+#include <tuple>
+
+#include "engine/bvh/cpu_lbvh.h"
+#include "engine/bvh/cpu_ray.h"
+#include "engine/bvh/gpu_scene_geometry.h"
+#include "engine/bvh/lbvh_builder.h"
+#include "engine/stats/stage_times.h"
+#include "engine/vk/buffer.h"
+#include "engine/vk/command_recorder.h"
+#include "engine/vk/gpu_profiler.h"
+#include "shaders/shared/bvh_build.h"
+#include "tests/support/gpu_test_env.h"
+
+namespace rt {
+namespace {
+
+struct Soup {
+    std::vector<glm::vec3> positions;
+    std::vector<glm::uvec3> triangles;
+};
+
+// count small random triangles inside [0, extent]^3. With pinCorners the first triangle spans the
+// corners, so the scene box is exactly [0, extent]^3 and, for a power-of-two extent, every division in
+// the Morton lattice is exact (GPU and CPU codes must then match bit for bit).
+Soup randomSoup(uint32_t count, uint32_t seed, float extent = 8.0f, bool pinCorners = true) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> unit(0.0f, extent);
+    std::uniform_real_distribution<float> offset(-0.02f * extent, 0.02f * extent);
+    Soup s;
+    for (uint32_t i = 0; i < count; ++i) {
+        glm::vec3 c(unit(rng), unit(rng), unit(rng));
+        for (int v = 0; v < 3; ++v)
+            s.positions.push_back(
+                glm::clamp(c + glm::vec3(offset(rng), offset(rng), offset(rng)), 0.0f, extent));
+        s.triangles.push_back({3 * i, 3 * i + 1, 3 * i + 2});
+    }
+    if (pinCorners && count > 0) {
+        s.positions[0] = glm::vec3(0.0f);
+        s.positions[1] = glm::vec3(extent);
+        s.positions[2] = glm::vec3(0.0f, extent, 0.0f);
+    }
+    return s;
+}
+
+glm::vec3 xyz(const glm::vec4& v) {
+    return {v.x, v.y, v.z};
+}
+
+struct GpuBuild {
+    BvhHost bvh;
+    std::vector<Aabb> primBoxes;
+    std::vector<glm::vec3> centroids;
+    SortedCodes sorted;
+    gpu::BvhBuildHeader header{};
+    StageTimes times;
+};
+
+// One builder per option set, reused across scenes (its buffers grow): pipelines are built once.
+std::map<std::tuple<int, uint32_t, int, uint32_t>, std::unique_ptr<LbvhBuilder>>& builderCache() {
+    static std::map<std::tuple<int, uint32_t, int, uint32_t>, std::unique_ptr<LbvhBuilder>> cache;
+    return cache;
+}
+
+GpuBuild buildOnGpu(Context& ctx, const Soup& s, const BuildOptions& options) {
+    GpuSceneGeometry geometry = GpuSceneGeometry::upload(ctx, s.positions, s.triangles);
+    auto& slot = builderCache()[{static_cast<int>(options.builder), options.mortonBits,
+                                 static_cast<int>(options.centroid), options.maxLeafSize}];
+    if (!slot) slot = std::make_unique<LbvhBuilder>(ctx, options);
+    LbvhBuilder& builder = *slot;
+    GpuProfiler profiler(ctx);
+    CommandRecorder rec(ctx, &profiler);
+    builder.record(rec, geometry);
+    GpuBuild out;
+    rec.submitAndWait(&out.times);
+    const uint32_t n = geometry.triangleCount;
+    out.bvh = builder.download();
+    for (const gpu::BvhBox& b : builder.primBoxes().download<gpu::BvhBox>(n))
+        out.primBoxes.push_back(Aabb{xyz(b.lo), xyz(b.hi)});
+    for (const glm::vec4& c : builder.centroids().download<glm::vec4>(n)) out.centroids.push_back(xyz(c));
+    if (options.mortonBits == 30) {
+        for (uint32_t k : builder.sortedKeys().download<uint32_t>(n)) out.sorted.codes.push_back(k);
+    } else {
+        out.sorted.codes = builder.sortedKeys().download<uint64_t>(n);
+    }
+    out.sorted.primIds = builder.sortedPrimIds().download<uint32_t>(n);
+    builder.header().download(&out.header, sizeof(out.header));
+    return out;
+}
+
+float fromOrderedKey(uint32_t k) {
+    return std::bit_cast<float>((k & 0x80000000u) ? (k & 0x7FFFFFFFu) : ~k);
+}
+
+void expectSameNodes(const BvhHost& a, const BvhHost& b, const std::string& what) {
+    ASSERT_EQ(a.nodes.size(), b.nodes.size()) << what;
+    EXPECT_EQ(a.primIndices, b.primIndices) << what;
+    EXPECT_EQ(a.parents, b.parents) << what;
+    for (size_t i = 0; i < a.nodes.size(); ++i) {
+        for (int side = 0; side < 2; ++side) {
+            BvhChild ca = bvhChild(a.nodes[i], side), cb = bvhChild(b.nodes[i], side);
+            ASSERT_TRUE(ca.box == cb.box && ca.index == cb.index && ca.count == cb.count)
+                << what << ": node " << i << " side " << side << " differs: index " << ca.index << " vs "
+                << cb.index << ", count " << ca.count << " vs " << cb.count;
+        }
+    }
+}
+
+class BvhBuildTest : public test::GpuTest {
+protected:
+    static void TearDownTestSuite() { builderCache().clear(); }
+};
+
+TEST_F(BvhBuildTest, BoxesCentroidsCodesAndSortMatchTheCpu) {
+    const Soup s = randomSoup(40000, 1);
+    for (uint32_t bits : {30u, 63u}) {
+        for (CentroidKind centroid : {CentroidKind::Barycenter, CentroidKind::BBox}) {
+            SCOPED_TRACE(std::to_string(bits) + " bits, " + toString(centroid));
+            BuildOptions options{BuilderKind::Karras, bits, centroid};
+            GpuBuild g = buildOnGpu(ctx(), s, options);
+            CpuLbvh cpu = buildLbvhCpu(s.positions, s.triangles, options);
+            ASSERT_EQ(g.primBoxes, cpu.primBoxes);
+            ASSERT_EQ(g.centroids, cpu.centroids);
+            for (int a = 0; a < 3; ++a) {
+                EXPECT_EQ(fromOrderedKey(g.header.sceneMinKey[a]), cpu.sceneBox.lo[a]);
+                EXPECT_EQ(fromOrderedKey(g.header.sceneMaxKey[a]), cpu.sceneBox.hi[a]);
+            }
+            // Exact: the extent is a power of two. The sort is stable: equal codes keep ascending ids.
+            EXPECT_EQ(g.sorted.codes, cpu.sorted.codes);
+            EXPECT_EQ(g.sorted.primIds, cpu.sorted.primIds);
+        }
+    }
+}
+
+TEST_F(BvhBuildTest, CodesOnAnArbitraryBoxAreTheCpuCodesOfTheGpuBox) {
+    // A box that is not a power of two: the codes follow from the scene box the GPU reduced.
+    Soup s = randomSoup(20000, 2, 3.7f, false);
+    for (glm::vec3& p : s.positions) p = p * glm::vec3(1.0f, 0.3f, 2.1f) - glm::vec3(5.0f, -1.0f, 0.25f);
+    BuildOptions options{BuilderKind::Karras, 63};
+    GpuBuild g = buildOnGpu(ctx(), s, options);
+    Aabb box{{fromOrderedKey(g.header.sceneMinKey[0]), fromOrderedKey(g.header.sceneMinKey[1]),
+              fromOrderedKey(g.header.sceneMinKey[2])},
+             {fromOrderedKey(g.header.sceneMaxKey[0]), fromOrderedKey(g.header.sceneMaxKey[1]),
+              fromOrderedKey(g.header.sceneMaxKey[2])}};
+    EXPECT_EQ(box, unionOf(triangleBoxes(s.positions, s.triangles)));
+    std::vector<glm::vec3> centres = triangleCentroids(s.positions, s.triangles, options.centroid);
+    for (size_t p = 0; p < g.sorted.codes.size(); ++p) {
+        ASSERT_EQ(g.sorted.codes[p], mortonCode(centres[g.sorted.primIds[p]], box, 63)) << "position " << p;
+        if (p > 0) {
+            ASSERT_LE(g.sorted.codes[p - 1], g.sorted.codes[p]);
+        }
+    }
+}
+
+TEST_F(BvhBuildTest, BothBuildersMatchTheCpuTreeNodeForNode) {
+    // Sizes around the workgroup (256) and a million: lavapipe caps each lane group's loop iterations,
+    // so per-invocation loops must stay short at any size.
+    for (uint32_t n : {2u, 3u, 255u, 256u, 257u, 1000u, 100003u, 1u << 20}) {
+        const Soup s = randomSoup(n, 100 + n);
+        for (uint32_t bits : {30u, 63u}) {
+            if (n == (1u << 20) && bits == 63) continue;  // one million-triangle case keeps the suite short
+            BvhHost karras;
+            for (BuilderKind builder : {BuilderKind::Karras, BuilderKind::SplitList}) {
+                SCOPED_TRACE(std::to_string(n) + " triangles, " + std::to_string(bits) + " bits, " +
+                             toString(builder));
+                GpuBuild g = buildOnGpu(ctx(), s, BuildOptions{builder, bits});
+                BvhStats stats;
+                ASSERT_EQ(validateBvh(g.bvh, g.primBoxes, &stats), "");
+                EXPECT_EQ(stats.leaves, n);
+                EXPECT_EQ(g.header.treeHeight, stats.maxDepth);
+                EXPECT_LE(stats.maxDepth, bits + 32);
+                // The reference tree from the GPU's own codes: same topology, ids, boxes and parents.
+                expectSameNodes(g.bvh, buildRadixTreeCpu(g.sorted, g.primBoxes, bits), "vs CPU");
+                if (builder == BuilderKind::Karras) {
+                    karras = g.bvh;
+                } else {
+                    expectSameNodes(g.bvh, karras, "split-list vs karras");
+                }
+            }
+        }
+    }
+}
+
+TEST_F(BvhBuildTest, DegenerateScenes) {
+    Soup one = randomSoup(1, 7);
+    Soup point;  // every centre at one point: all codes equal
+    for (uint32_t i = 0; i < 5000; ++i) {
+        point.positions.insert(point.positions.end(), {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}});
+        point.triangles.push_back({3 * i, 3 * i + 1, 3 * i + 2});
+    }
+    Soup flat = randomSoup(7000, 8);  // flat on z: the lattice's z is 0 for all
+    for (glm::vec3& p : flat.positions) p.z = 1.5f;
+    Soup line = randomSoup(3000, 9);  // flat on two axes
+    for (glm::vec3& p : line.positions) p.x = p.y = -2.0f;
+    Soup empty;
+    struct Case {
+        const char* name;
+        const Soup* soup;
+    };
+    for (Case c : {Case{"empty", &empty}, Case{"one", &one}, Case{"point", &point}, Case{"flat", &flat},
+                   Case{"line", &line}}) {
+        for (BuilderKind builder : {BuilderKind::Karras, BuilderKind::SplitList}) {
+            for (uint32_t bits : {30u, 63u}) {
+                SCOPED_TRACE(std::string(c.name) + ", " + toString(builder) + ", " + std::to_string(bits));
+                GpuBuild g = buildOnGpu(ctx(), *c.soup, BuildOptions{builder, bits});
+                ASSERT_EQ(validateBvh(g.bvh, g.primBoxes), "");
+                CpuLbvh cpu = buildLbvhCpu(c.soup->positions, c.soup->triangles, BuildOptions{builder, bits});
+                expectSameNodes(g.bvh, cpu.bvh, "vs CPU");
+            }
+        }
+    }
+}
+
+TEST_F(BvhBuildTest, MaxLeafSizeCollapsesSmallSubtrees) {
+    for (uint32_t n : {2u, 5u, 3000u, 65537u}) {
+        const Soup s = randomSoup(n, 300 + n);
+        for (uint32_t maxLeaf : {2u, 4u, 7u}) {
+            for (BuilderKind builder : {BuilderKind::Karras, BuilderKind::SplitList}) {
+                SCOPED_TRACE(std::to_string(n) + " triangles, leaves <= " + std::to_string(maxLeaf) + ", " +
+                             toString(builder));
+                GpuBuild g =
+                    buildOnGpu(ctx(), s, BuildOptions{builder, 30, CentroidKind::Barycenter, maxLeaf});
+                BvhStats stats;
+                ASSERT_EQ(validateBvh(g.bvh, g.primBoxes, &stats), "");
+                EXPECT_LE(stats.maxLeafSize, maxLeaf);
+                EXPECT_EQ(stats.innerNodes, g.bvh.nodes.size());
+                if (n > 2 * maxLeaf) {
+                    EXPECT_LT(g.bvh.nodes.size(), n - 1);
+                }
+                BvhHost full = buildRadixTreeCpu(g.sorted, g.primBoxes, 30);
+                expectSameNodes(g.bvh, collapseLeaves(full, maxLeaf), "vs CPU");
+            }
+        }
+    }
+}
+
+TEST_F(BvhBuildTest, StagesAreTimedUnderBvh) {
+    for (BuilderKind builder : {BuilderKind::Karras, BuilderKind::SplitList}) {
+        GpuBuild g = buildOnGpu(ctx(), randomSoup(5000, 3), BuildOptions{builder});
+        for (const char* stage :
+             {"bvh", "bvh/bounds", "bvh/morton", "bvh/sort", "bvh/hierarchy", "bvh/boxes", "bvh/layout"}) {
+            const StageStat* stat = g.times.find(stage);
+            ASSERT_NE(stat, nullptr) << stage << " for " << toString(builder);
+            EXPECT_EQ(stat->count, 1u);
+            EXPECT_GE(stat->totalMs, 0.0);
+        }
+    }
+}
+
+TEST_F(BvhBuildTest, ClosestHitsThroughTheGpuBvhEqualBruteForce) {
+    const Soup s = randomSoup(20000, 21);
+    std::mt19937 rng(22);
+    std::uniform_real_distribution<float> coord(-1.0f, 9.0f);
+    std::vector<Ray> rays(1500);
+    for (Ray& ray : rays) {
+        ray.origin = glm::vec3(coord(rng), coord(rng), coord(rng));
+        ray.direction = glm::normalize(glm::vec3(coord(rng), coord(rng), coord(rng)) - ray.origin);
+    }
+    for (BuilderKind builder : {BuilderKind::Karras, BuilderKind::SplitList}) {
+        GpuBuild g = buildOnGpu(ctx(), s, BuildOptions{builder, 30});
+        int hits = 0;
+        for (size_t r = 0; r < rays.size(); ++r) {
+            RayHit brute = closestHitBruteForce(rays[r], s.positions, s.triangles);
+            RayHit viaBvh = closestHitBvh(rays[r], g.bvh, s.positions, s.triangles);
+            ASSERT_EQ(viaBvh.prim, brute.prim) << "ray " << r << ", " << toString(builder);
+            ASSERT_EQ(viaBvh.t, brute.t) << "ray " << r;
+            hits += brute.hit();
+        }
+        EXPECT_GT(hits, 500);
+    }
+}
+
+}  // namespace
+}  // namespace rt

@@ -1,0 +1,145 @@
+// Both hierarchy builders (bvh/hierarchy: the seed's split list and Karras 2012) on hand-made sorted codes,
+// fed through LbvhBuilder::recordFromSortedCodes: duplicate codes, runs of equal codes, all codes equal,
+// codes that differ only in the first or last bit, and 2 or 3 triangles. Each tree must equal the CPU
+// reference node for node (so the two builders give the same tree and leaf order) and pass validation.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstring>
+#include <map>
+#include <memory>
+#include <numeric>
+#include <random>
+
+#include "engine/bvh/cpu_lbvh.h"
+#include "engine/bvh/lbvh_builder.h"
+#include "engine/vk/buffer.h"
+#include "engine/vk/command_recorder.h"
+#include "shaders/shared/bvh_build.h"
+#include "tests/support/gpu_test_env.h"
+
+namespace rt {
+namespace {
+
+class BvhHierarchyTest : public test::GpuTest {
+protected:
+    static void TearDownTestSuite() { builders().clear(); }
+
+    // One builder per (builder, width), reused across cases: the buffers grow as needed.
+    static std::map<std::pair<int, uint32_t>, std::unique_ptr<LbvhBuilder>>& builders() {
+        static std::map<std::pair<int, uint32_t>, std::unique_ptr<LbvhBuilder>> map;
+        return map;
+    }
+    LbvhBuilder& builder(BuilderKind kind, uint32_t bits) {
+        auto& slot = builders()[{static_cast<int>(kind), bits}];
+        if (!slot) slot = std::make_unique<LbvhBuilder>(ctx(), BuildOptions{kind, bits});
+        return *slot;
+    }
+
+    // Uploads codes (sorted ascending), a random permutation as triangle ids and random boxes, builds both
+    // trees and compares each with the CPU reference.
+    void check(const std::vector<uint64_t>& codes, uint32_t bits, uint32_t seed) {
+        ASSERT_TRUE(std::is_sorted(codes.begin(), codes.end()));
+        const uint32_t n = static_cast<uint32_t>(codes.size());
+        std::mt19937 rng(seed);
+        SortedCodes sorted;
+        sorted.codes = codes;
+        sorted.primIds.resize(n);
+        std::iota(sorted.primIds.begin(), sorted.primIds.end(), 0u);
+        std::shuffle(sorted.primIds.begin(), sorted.primIds.end(), rng);
+        std::uniform_real_distribution<float> coord(-10.0f, 10.0f), size(0.0f, 1.0f);
+        std::vector<Aabb> boxes(n);
+        std::vector<gpu::BvhBox> gpuBoxes(n);
+        for (uint32_t i = 0; i < n; ++i) {
+            glm::vec3 lo(coord(rng), coord(rng), coord(rng));
+            boxes[i] = Aabb{lo, lo + glm::vec3(size(rng), size(rng), size(rng))};
+            gpuBoxes[i] = gpu::BvhBox{glm::vec4(boxes[i].lo, 0.0f), glm::vec4(boxes[i].hi, 0.0f)};
+        }
+        BvhHost expected = buildRadixTreeCpu(sorted, boxes, bits);
+        ASSERT_EQ(validateBvh(expected, boxes), "");
+        for (BuilderKind kind : {BuilderKind::Karras, BuilderKind::SplitList}) {
+            SCOPED_TRACE(toString(kind) + ", " + std::to_string(bits) + " bits, " + std::to_string(n) +
+                         " codes");
+            LbvhBuilder& b = builder(kind, bits);
+            b.reserve(n);
+            if (bits == 30) {
+                std::vector<uint32_t> narrow(codes.begin(), codes.end());
+                b.sortedKeys().upload(narrow);
+            } else {
+                b.sortedKeys().upload(codes);
+            }
+            b.sortedPrimIds().upload(sorted.primIds);
+            b.primBoxes().upload(gpuBoxes);
+            CommandRecorder rec(ctx());
+            b.recordFromSortedCodes(rec, n);
+            rec.submitAndWait();
+            BvhHost got = b.download();
+            ASSERT_EQ(validateBvh(got, boxes), "");
+            ASSERT_EQ(got.primIndices, expected.primIndices) << "leaf order";
+            ASSERT_EQ(got.parents, expected.parents);
+            ASSERT_EQ(got.nodes.size(), expected.nodes.size());
+            for (size_t i = 0; i < got.nodes.size(); ++i)
+                ASSERT_EQ(std::memcmp(&got.nodes[i], &expected.nodes[i], sizeof(gpu::BvhNode)), 0)
+                    << "node " << i;
+        }
+    }
+};
+
+// n sorted codes drawn from `distinct` random values of `bits` bits.
+std::vector<uint64_t> randomCodes(uint32_t n, uint32_t bits, uint32_t distinct, uint32_t seed) {
+    std::mt19937_64 rng(seed);
+    uint64_t mask = (uint64_t(1) << bits) - 1;
+    std::vector<uint64_t> palette(distinct);
+    for (uint64_t& c : palette) c = rng() & mask;
+    std::vector<uint64_t> codes(n);
+    for (uint64_t& c : codes) c = palette[rng() % distinct];
+    std::sort(codes.begin(), codes.end());
+    return codes;
+}
+
+TEST_F(BvhHierarchyTest, TwoAndThreeTriangles) {
+    for (uint32_t bits : {30u, 63u}) {
+        check({5, 5}, bits, 1);
+        check({5, 9}, bits, 2);
+        check({1, 1, 1}, bits, 3);
+        check({0, 1, 1}, bits, 4);
+        check({0, 0, uint64_t(1) << (bits - 1)}, bits, 5);
+    }
+}
+
+TEST_F(BvhHierarchyTest, AllCodesEqual) {
+    for (uint32_t bits : {30u, 63u}) {
+        check(std::vector<uint64_t>(777, 12345), bits, 6);
+        check(std::vector<uint64_t>(4096, 0), bits, 7);  // a power of two: a perfect positional tree
+    }
+}
+
+TEST_F(BvhHierarchyTest, RunsOfDuplicateCodes) {
+    for (uint32_t bits : {30u, 63u}) {
+        check(randomCodes(5000, bits, 40, 8), bits, 9);
+        check(randomCodes(3001, bits, 3000, 10), bits, 11);  // mostly distinct, some pairs
+    }
+}
+
+TEST_F(BvhHierarchyTest, DistinctCodesOverTheFullWidth) {
+    for (uint32_t bits : {30u, 63u}) {
+        std::vector<uint64_t> codes = randomCodes(30000, bits, 30000, 12);
+        codes.erase(std::unique(codes.begin(), codes.end()), codes.end());
+        check(codes, bits, 13);
+    }
+}
+
+TEST_F(BvhHierarchyTest, CodesDifferingOnlyInTheFirstOrLastBit) {
+    for (uint32_t bits : {30u, 63u}) {
+        uint64_t top = uint64_t(1) << (bits - 1);
+        std::vector<uint64_t> halves(1000, 0);
+        std::fill(halves.begin() + 333, halves.end(), top);  // one split at level 1, two equal runs
+        check(halves, bits, 14);
+        std::vector<uint64_t> last;  // a chain of codes 2m, 2m + 1: splits at level 3k
+        for (uint64_t m = 0; m < 600; ++m) last.insert(last.end(), {top | (m << 1), top | (m << 1) | 1});
+        check(last, bits, 15);
+    }
+}
+
+}  // namespace
+}  // namespace rt

@@ -1,0 +1,239 @@
+// RadixSort against std::stable_sort with fixed seeds: edge sizes (subgroup, workgroup, tile +-1, 2^k +-1),
+// key distributions (all equal, sorted, reversed, random, only high bits set), 32- and 64-bit keys,
+// keyBits below the key width (bits above must be ignored, keeping the pairs' order), 64-bit keys that
+// differ only above bit 32, counts read from the GPU, and one large sort. Values are input indices, so
+// comparing values checks stability. Many cases share one submit (the validation layer makes submits slow).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <memory>
+#include <numeric>
+#include <random>
+#include <vector>
+
+#include "engine/prims/radix_sort.h"
+#include "engine/vk/buffer.h"
+#include "engine/vk/command_recorder.h"
+#include "tests/support/gpu_test_env.h"
+
+namespace rt {
+namespace {
+
+constexpr uint32_t kSentinel = 0xDEADBEEFu;
+
+enum class Distribution { Random, AllEqual, Sorted, Reversed, HighBitsOnly, FewDistinct };
+
+const char* name(Distribution d) {
+    switch (d) {
+        case Distribution::Random: return "random";
+        case Distribution::AllEqual: return "all equal";
+        case Distribution::Sorted: return "sorted";
+        case Distribution::Reversed: return "reversed";
+        case Distribution::HighBitsOnly: return "high bits only";
+        case Distribution::FewDistinct: return "few distinct";
+    }
+    return "?";
+}
+
+// Keys of `bits` width (32 or 64), masked to nothing: sorts must ignore bits at or above keyBits themselves.
+std::vector<uint64_t> makeKeys(size_t n, Distribution d, uint32_t width, uint32_t seed) {
+    std::mt19937_64 rng(seed);
+    uint64_t widthMask = width == 64 ? ~0ull : 0xFFFFFFFFull;
+    std::vector<uint64_t> keys(n);
+    for (size_t i = 0; i < n; ++i) {
+        uint64_t r = rng() & widthMask;
+        switch (d) {
+            case Distribution::Random: keys[i] = r; break;
+            case Distribution::AllEqual: keys[i] = 0x5A5A5A5A5A5A5A5Aull & widthMask; break;
+            case Distribution::Sorted: keys[i] = i * 2654435761ull % (1ull << 20) + (uint64_t(i) << 20); break;
+            case Distribution::Reversed: keys[i] = (uint64_t(n - i) << (width - 24)) & widthMask; break;
+            case Distribution::HighBitsOnly: keys[i] = (r >> (width - 3)) << (width - 3); break;
+            case Distribution::FewDistinct: keys[i] = (r % 5) * 0x0101010101010101ull & widthMask; break;
+        }
+        keys[i] &= widthMask;
+    }
+    if (d == Distribution::Sorted) std::sort(keys.begin(), keys.end());
+    return keys;
+}
+
+struct SortCase {
+    uint32_t n = 0;
+    KeyWidth width = KeyWidth::Bits32;
+    uint32_t keyBits = 32;
+    Distribution distribution = Distribution::Random;
+    bool deviceCount = false;
+    std::vector<uint64_t> keys;
+    Buffer keysBuffer, valuesBuffer, keysAlt, valuesAlt, count, scratch;
+    bool inAlternate = false;
+};
+
+class PrimsSortTest : public test::GpuTest {
+protected:
+    // Uploads the case, records the sort; the caller submits. maxCount > n only with a device count.
+    std::unique_ptr<SortCase> prepare(RadixSort& sort, CommandRecorder& rec, uint32_t n, KeyWidth width,
+                                      uint32_t keyBits, Distribution d, bool deviceCount, uint32_t seed,
+                                      uint32_t maxCount = 0) {
+        auto c = std::make_unique<SortCase>();
+        c->n = n;
+        c->width = width;
+        c->keyBits = keyBits;
+        c->distribution = d;
+        c->deviceCount = deviceCount;
+        uint32_t words = static_cast<uint32_t>(width);
+        c->keys = makeKeys(n, d, 32 * words, seed);
+        uint32_t capacity = deviceCount ? std::max(maxCount, n) : n;
+        // One sentinel element past the capacity catches writes out of range.
+        size_t slots = size_t(capacity) + 1;
+        std::vector<uint32_t> keyWords(slots * words, kSentinel);
+        for (uint32_t i = 0; i < n; ++i) {
+            if (words == 2) {
+                keyWords[2 * i] = uint32_t(c->keys[i]);
+                keyWords[2 * i + 1] = uint32_t(c->keys[i] >> 32);
+            } else {
+                keyWords[i] = uint32_t(c->keys[i]);
+            }
+        }
+        std::vector<uint32_t> values(slots, kSentinel);
+        std::iota(values.begin(), values.begin() + n, 0u);
+        auto make = [&](const std::vector<uint32_t>& data, const char* debugName) {
+            Buffer b(ctx(), data.size() * 4, MemoryUsage::DeviceLocal, debugName);
+            b.upload(data);
+            return b;
+        };
+        c->keysBuffer = make(keyWords, "test/sort-keys");
+        c->valuesBuffer = make(values, "test/sort-values");
+        c->keysAlt = make(std::vector<uint32_t>(slots * words, kSentinel), "test/sort-keys-alt");
+        c->valuesAlt = make(std::vector<uint32_t>(slots, kSentinel), "test/sort-values-alt");
+        c->count = make({n}, "test/sort-count");
+        c->scratch = Buffer(ctx(), sort.scratchBytes(capacity), MemoryUsage::DeviceLocal, "test/sort-scratch");
+        RadixSortBuffers buffers{c->keysBuffer, c->valuesBuffer, c->keysAlt, c->valuesAlt};
+        ElementCount count = deviceCount ? ElementCount::fromDevice(c->count.address(), capacity) : ElementCount::fromHost(n);
+        RadixSortResult result = sort.record(rec, buffers, width, keyBits, count, c->scratch);
+        c->inAlternate = result.inAlternate;
+        EXPECT_EQ(result.inAlternate, RadixSort::resultInAlternate(keyBits));
+        return c;
+    }
+
+    // Compares with std::stable_sort on the key bits below keyBits; values are input indices.
+    void check(const SortCase& c) {
+        uint64_t mask = c.keyBits >= 64 ? ~0ull : (1ull << c.keyBits) - 1;
+        std::vector<uint32_t> order(c.n);
+        std::iota(order.begin(), order.end(), 0u);
+        std::stable_sort(order.begin(), order.end(),
+                         [&](uint32_t a, uint32_t b) { return (c.keys[a] & mask) < (c.keys[b] & mask); });
+        uint32_t words = static_cast<uint32_t>(c.width);
+        const Buffer& keys = c.inAlternate ? c.keysAlt : c.keysBuffer;
+        const Buffer& values = c.inAlternate ? c.valuesAlt : c.valuesBuffer;
+        std::vector<uint32_t> gotKeys = keys.download<uint32_t>((size_t(c.n) + 1) * words);
+        std::vector<uint32_t> gotValues = values.download<uint32_t>(size_t(c.n) + 1);
+        std::string what = std::string(name(c.distribution)) + ", n " + std::to_string(c.n) + ", " +
+                           std::to_string(32 * words) + "-bit keys, keyBits " + std::to_string(c.keyBits) +
+                           (c.deviceCount ? ", device count" : "");
+        size_t bad = c.n;
+        for (uint32_t i = 0; i < c.n && bad == c.n; ++i) {
+            uint64_t key = words == 2 ? (uint64_t(gotKeys[2 * i + 1]) << 32) | gotKeys[2 * i] : gotKeys[i];
+            if (gotValues[i] != order[i] || key != c.keys[order[i]]) bad = i;
+        }
+        EXPECT_EQ(bad, c.n) << what << ": first wrong pair at " << bad;
+        EXPECT_EQ(gotValues[c.n], kSentinel) << what << ": wrote past the count";
+    }
+};
+
+TEST_F(PrimsSortTest, EdgeSizesAndDistributions32) {
+    RadixSort sort(ctx());
+    uint32_t tile = sort.chunkSize();
+    uint32_t sg = ctx().subgroupSize();
+    std::vector<uint32_t> sizes = {0, 1, 2, sg - 1, sg, sg + 1, 127, 128, 129, 255, 256, 257, tile - 1, tile,
+                                   tile + 1, 2 * tile + 17, 4095, 4097, 65535, 65537};
+    std::vector<std::unique_ptr<SortCase>> cases;
+    CommandRecorder rec(ctx());
+    uint32_t seed = 1;
+    for (uint32_t n : sizes) {
+        cases.push_back(prepare(sort, rec, n, KeyWidth::Bits32, 32, Distribution::Random, false, seed++));
+        if (n > 2 && n % 2 == 1) cases.push_back(prepare(sort, rec, n, KeyWidth::Bits32, 32, Distribution::FewDistinct, true, seed++));
+    }
+    for (Distribution d : {Distribution::AllEqual, Distribution::Sorted, Distribution::Reversed,
+                           Distribution::HighBitsOnly, Distribution::FewDistinct})
+        cases.push_back(prepare(sort, rec, 3 * tile + 101, KeyWidth::Bits32, 32, d, false, seed++));
+    rec.submitAndWait();
+    for (const auto& c : cases) check(*c);
+}
+
+TEST_F(PrimsSortTest, FewerKeyBitsIgnoreTheBitsAbove) {
+    RadixSort sort(ctx());
+    EXPECT_EQ(RadixSort::passCount(30), 4u);
+    EXPECT_EQ(RadixSort::passCount(32), 4u);
+    EXPECT_EQ(RadixSort::passCount(33), 5u);
+    EXPECT_EQ(RadixSort::passCount(63), 8u);
+    std::vector<std::unique_ptr<SortCase>> cases;
+    CommandRecorder rec(ctx());
+    uint32_t seed = 50;
+    // 0 bits: nothing moves. 3, 9, 24 bits: odd pass counts leave the result in the alternate buffers.
+    for (uint32_t bits : {0u, 3u, 9u, 16u, 24u, 30u})
+        for (Distribution d : {Distribution::Random, Distribution::HighBitsOnly})
+            cases.push_back(prepare(sort, rec, 10007, KeyWidth::Bits32, bits, d, bits % 2 == 0, seed++));
+    for (uint32_t bits : {1u, 31u, 40u, 57u})
+        cases.push_back(prepare(sort, rec, 10007, KeyWidth::Bits64, bits, Distribution::Random, false, seed++));
+    rec.submitAndWait();
+    for (const auto& c : cases) check(*c);
+}
+
+TEST_F(PrimsSortTest, SixtyFourBitKeys) {
+    RadixSort sort(ctx());
+    uint32_t tile = sort.chunkSize();
+    std::vector<std::unique_ptr<SortCase>> cases;
+    CommandRecorder rec(ctx());
+    uint32_t seed = 80;
+    for (uint32_t n : {0u, 1u, 2u, 257u, tile - 1, tile + 1, 3 * tile + 3})
+        cases.push_back(prepare(sort, rec, n, KeyWidth::Bits64, 64, Distribution::Random, n % 2 == 1, seed++));
+    for (Distribution d : {Distribution::AllEqual, Distribution::Sorted, Distribution::Reversed,
+                           Distribution::HighBitsOnly, Distribution::FewDistinct})
+        cases.push_back(prepare(sort, rec, 2 * tile + 5, KeyWidth::Bits64, 63, d, false, seed++));
+    // Keys equal in their low 32 bits: only the upper passes order them.
+    auto c = prepare(sort, rec, 5000, KeyWidth::Bits64, 64, Distribution::Random, false, seed++);
+    rec.submitAndWait();
+    for (const auto& sc : cases) check(*sc);
+
+    std::mt19937 rng(7);
+    for (auto& k : c->keys) k = (uint64_t(rng() % 1000) << 32) | 0xCAFEF00Du;
+    std::vector<uint32_t> words(2 * size_t(c->n));
+    for (uint32_t i = 0; i < c->n; ++i) {
+        words[2 * i] = uint32_t(c->keys[i]);
+        words[2 * i + 1] = uint32_t(c->keys[i] >> 32);
+    }
+    std::vector<uint32_t> values(c->n);
+    std::iota(values.begin(), values.end(), 0u);
+    c->keysBuffer.upload(words);
+    c->valuesBuffer.upload(values);
+    RadixSortBuffers buffers{c->keysBuffer, c->valuesBuffer, c->keysAlt, c->valuesAlt};
+    sort.record(rec, buffers, KeyWidth::Bits64, 64, ElementCount::fromHost(c->n), c->scratch);
+    rec.submitAndWait();
+    check(*c);
+}
+
+// A GPU count well below the maximum the scratch was sized for, and one above it (clamped to the maximum).
+TEST_F(PrimsSortTest, DeviceCountBelowMax) {
+    RadixSort sort(ctx());
+    std::vector<std::unique_ptr<SortCase>> cases;
+    CommandRecorder rec(ctx());
+    cases.push_back(prepare(sort, rec, 777, KeyWidth::Bits32, 32, Distribution::Random, true, 3, 200000));
+    cases.push_back(prepare(sort, rec, 54321, KeyWidth::Bits64, 48, Distribution::Random, true, 4, 100000));
+    rec.submitAndWait();
+    for (const auto& c : cases) check(*c);
+
+    auto clamped = prepare(sort, rec, 3000, KeyWidth::Bits32, 32, Distribution::Random, true, 5);
+    clamped->count.upload(std::vector<uint32_t>{3000 + 5000});
+    rec.submitAndWait();
+    check(*clamped);
+}
+
+TEST_F(PrimsSortTest, Large32BitSort) {
+    RadixSort sort(ctx());
+    CommandRecorder rec(ctx());
+    auto c = prepare(sort, rec, (1u << 24) + 3, KeyWidth::Bits32, 32, Distribution::Random, false, 11);
+    rec.submitAndWait();
+    check(*c);
+}
+
+}  // namespace
+}  // namespace rt
