@@ -1,6 +1,7 @@
 #include "app/cli_options.h"
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -10,15 +11,46 @@
 
 namespace rt {
 
+std::string checkEnvOption(const std::string& value) {
+    if (value.size() > 4 && value.substr(value.size() - 4) == ".exr") {
+        std::error_code ec;
+        return std::filesystem::is_regular_file(value, ec) ? "" : "the environment map " + value + " does not exist";
+    }
+    return parseRgb(value) ? "" : "'" + value + "' is neither R,G,B (three non-negative numbers) nor an .exr file";
+}
+
+std::optional<std::array<float, 3>> parseRgb(const std::string& value) {
+    std::array<float, 3> rgb{};
+    size_t start = 0;
+    for (int i = 0; i < 3; ++i) {
+        size_t end = value.find(',', start);
+        if ((i < 2) != (end != std::string::npos)) return std::nullopt;
+        std::string part = value.substr(start, end == std::string::npos ? std::string::npos : end - start);
+        try {
+            size_t used = 0;
+            rgb[i] = std::stof(part, &used);
+            if (used != part.size() || !(rgb[i] >= 0.0f) || !std::isfinite(rgb[i])) return std::nullopt;
+        } catch (const std::exception&) {
+            return std::nullopt;
+        }
+        start = end + 1;
+    }
+    return rgb;
+}
+
 std::string versionString() { return std::string("rendertool ") + RT_VERSION + " (commit " + RT_GIT_COMMIT + ")"; }
 
 std::vector<std::pair<std::string, std::string>> CliOptions::describe() const {
     return {
-        {"scene", scenePath.empty() ? "(default job)" : scenePath},
+        {"scene", testPattern ? "(test pattern)" : scenePath.empty() ? RT_DEFAULT_SCENE : scenePath},
         {"width", std::to_string(width)},
         {"height", std::to_string(height)},
         {"spp", std::to_string(samplesPerPixel)},
         {"seed", std::to_string(seed)},
+        {"bvh", bvhBuilder},
+        {"morton_bits", mortonBits},
+        {"centroid", centroid},
+        {"max_leaf_size", std::to_string(maxLeafSize)},
         {"output", outputPath},
         {"half", halfFloat ? "true" : "false"},
         {"device", device.empty() ? "(best)" : device},
@@ -40,11 +72,48 @@ CliParseResult parseCommandLine(int argc, char** argv, CliOptions& o) {
     app.add_option("--scene,scene", o.scenePath, "glTF 2.0 scene (.gltf or .glb); without one, the default job runs")
         ->group(scene)
         ->check(CLI::ExistingFile);
+    app.add_option("--scene-index", o.sceneIndex, "glTF scene to render (default: the file's default scene)")
+        ->group(scene)
+        ->check(CLI::NonNegativeNumber);
+    app.add_option("--camera-index", o.cameraIndex, "glTF camera to use (default: the first one placed, else framed)")
+        ->group(scene)
+        ->check(CLI::NonNegativeNumber);
+    auto vec3Option = [&](const char* name, std::optional<std::array<float, 3>>& target, const char* what) {
+        app.add_option_function<std::vector<float>>(
+               name, [&target](const std::vector<float>& v) { target = std::array<float, 3>{v[0], v[1], v[2]}; },
+               what)
+            ->group(scene)
+            ->type_name("X,Y,Z")
+            ->delimiter(',')
+            ->expected(3);
+    };
+    vec3Option("--look-from", o.lookFrom, "Camera position, overriding the scene's camera");
+    vec3Option("--look-at", o.lookAt, "Point the camera looks at");
+    vec3Option("--up", o.up, "Camera up direction");
+    app.add_option("--fov", o.fovDegrees, "Vertical field of view in degrees")->group(scene)->check(CLI::Range(1.0f, 179.0f));
+    app.add_option("--env", o.env,
+                   "Environment light: R,G,B constant radiance or an equirectangular .exr (default: the scene's "
+                   "lights; a scene without any gets constant white)")
+        ->group(scene);
+    app.add_flag("!--no-scene-stats", o.sceneStats, "Do not print the scene statistics after loading")->group(scene);
 
     app.add_option("--width", o.width, "Image width in pixels")->group(rendering)->check(CLI::Range(1u, 16384u));
     app.add_option("--height", o.height, "Image height in pixels")->group(rendering)->check(CLI::Range(1u, 16384u));
     app.add_option("--spp", o.samplesPerPixel, "Samples per pixel")->group(rendering)->check(CLI::Range(1u, 65536u));
     app.add_option("--seed", o.seed, "Random seed; the same seed gives the same image")->group(rendering);
+
+    app.add_option("--bvh", o.bvhBuilder, "BVH builder: karras (Karras 2012) or split-list (the seed's method)")
+        ->group(rendering)
+        ->check(CLI::IsMember({"karras", "split-list"}));
+    app.add_option("--morton-bits", o.mortonBits, "Morton code width: 30 (k = 10) or 63 (k = 21)")
+        ->group(rendering)
+        ->check(CLI::IsMember({"30", "63"}));
+    app.add_option("--centroid", o.centroid, "Triangle centre point for Morton codes: bbox or barycenter")
+        ->group(rendering)
+        ->check(CLI::IsMember({"bbox", "barycenter"}));
+    app.add_option("--max-leaf-size", o.maxLeafSize, "Collapse subtrees of at most N triangles into one leaf")
+        ->group(rendering)
+        ->check(CLI::Range(1u, 64u));
 
     app.add_option("-o,--output", o.outputPath, "Output OpenEXR file (written to a temporary file, then renamed)")
         ->group(output);
@@ -65,6 +134,9 @@ CliParseResult parseCommandLine(int argc, char** argv, CliOptions& o) {
     app.add_flag("--no-warmup", o.noWarmup,
                  "Skip the warm-up run that takes first-use shader compilation out of the stage times")
         ->group(diagnostics);
+    app.add_flag("--test-pattern", o.testPattern,
+                 "Render the analytic test image instead of a scene (checks device, pipelines and output)")
+        ->group(diagnostics);
 
     try {
         app.parse(argc, argv);
@@ -80,6 +152,12 @@ CliParseResult parseCommandLine(int argc, char** argv, CliOptions& o) {
         return {true, 2};
     }
     if (o.listDevices) return {};
+    if (!o.env.empty()) {
+        if (std::string problem = checkEnvOption(o.env); !problem.empty()) {
+            std::fprintf(stderr, "rendertool: error: --env: %s\n", problem.c_str());
+            return {true, 2};
+        }
+    }
     if (std::string problem = checkOutputPath(o.outputPath); !problem.empty()) {
         std::fprintf(stderr, "rendertool: error: -o,--output: %s\n", problem.c_str());
         return {true, 2};

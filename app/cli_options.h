@@ -1,6 +1,8 @@
 #pragma once
 // Every command-line option, its default and its check. Bad options are rejected here, before any GPU work.
+#include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -10,11 +12,21 @@ namespace rt {
 struct CliOptions {
     // Scene
     std::string scenePath;  // empty: the built-in default job
+    std::optional<int> sceneIndex;
+    std::optional<int> cameraIndex;
+    std::optional<std::array<float, 3>> lookFrom, lookAt, up;
+    std::optional<float> fovDegrees;
+    std::string env;  // "R,G,B" or an equirectangular .exr; empty: the scene's lights or the default
+    bool sceneStats = true;
     // Rendering
     uint32_t width = 512;
     uint32_t height = 384;
     uint32_t samplesPerPixel = 4;
     uint32_t seed = 1;
+    std::string bvhBuilder = "karras";
+    std::string mortonBits = "30";
+    std::string centroid = "bbox";
+    uint32_t maxLeafSize = 1;
     // Output
     std::string outputPath = "out.exr";
     bool halfFloat = false;
@@ -27,6 +39,7 @@ struct CliOptions {
     bool noPipelineCache = false;
     // Diagnostics
     bool noWarmup = false;
+    bool testPattern = false;
 
     // The effective options, for the EXR metadata and the JSON report.
     std::vector<std::pair<std::string, std::string>> describe() const;
@@ -42,5 +55,9 @@ struct CliParseResult {
 CliParseResult parseCommandLine(int argc, char** argv, CliOptions& options);
 
 std::string versionString();
+// "R,G,B" with three finite non-negative numbers, else nullopt.
+std::optional<std::array<float, 3>> parseRgb(const std::string& value);
+// Empty when --env's value is usable, else one sentence.
+std::string checkEnvOption(const std::string& value);
 
 }  // namespace rt

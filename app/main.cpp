@@ -27,7 +27,7 @@ int run(const rt::CliOptions& options) {
     rt::RenderResult result = rt::runRenderJob(ctx, options);
     double wallMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 
-    std::string json = rt::timingsJson(ctx, options, result.times, wallMs);
+    std::string json = rt::timingsJson(ctx, options, result, wallMs);
     rt::ExrMetadata metadata = {
         {"rendertool/version", rt::versionString()},
         {"rendertool/device", ctx.info().name},

@@ -5,6 +5,9 @@
 
 #include "app/version.h"
 #include "engine/passes/test_pattern_pass.h"
+#include "engine/render/preview_renderer.h"
+#include "engine/scene/gltf_loader.h"
+#include "engine/scene/scene_stats.h"
 #include "engine/stats/report_json.h"
 #include "engine/vk/buffer.h"
 #include "engine/vk/command_recorder.h"
@@ -16,6 +19,11 @@ namespace {
 
 double msSince(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+std::optional<glm::vec3> toVec3(const std::optional<std::array<float, 3>>& v) {
+    if (!v) return std::nullopt;
+    return glm::vec3((*v)[0], (*v)[1], (*v)[2]);
 }
 
 RgbaImage renderTestPattern(const Context& ctx, const TestPatternPass& pass, GpuProfiler* profiler, StageTimes* times,
@@ -35,21 +43,96 @@ RgbaImage renderTestPattern(const Context& ctx, const TestPatternPass& pass, Gpu
     return out;
 }
 
-}  // namespace
-
-RenderResult runRenderJob(const Context& ctx, const CliOptions& options) {
+RenderResult runTestPattern(const Context& ctx, const CliOptions& options) {
     RenderResult result;
-    auto start = std::chrono::steady_clock::now();
     TestPatternPass pass(ctx);
     result.times.add("setup/pipelines", ctx.pipelineCreateMs(), "host");
     if (!options.noWarmup) {
-        start = std::chrono::steady_clock::now();
+        auto start = std::chrono::steady_clock::now();
         renderTestPattern(ctx, pass, nullptr, nullptr, 8, 8, 1, options.seed);
         result.times.add("setup/first-use", msSince(start), "host");
     }
     GpuProfiler profiler(ctx);
     result.image = renderTestPattern(ctx, pass, &profiler, &result.times, options.width, options.height,
                                      options.samplesPerPixel, options.seed);
+    return result;
+}
+
+BuildOptions buildOptionsFrom(const CliOptions& options) {
+    BuildOptions b;
+    b.builder = parseBuilderKind(options.bvhBuilder);
+    b.mortonBits = parseMortonBits(options.mortonBits);
+    b.centroid = parseCentroidKind(options.centroid);
+    b.maxLeafSize = options.maxLeafSize;
+    validate(b);
+    return b;
+}
+
+}  // namespace
+
+scene::LoadOptions sceneLoadOptions(const CliOptions& options) {
+    scene::LoadOptions load;
+    load.sceneIndex = options.sceneIndex;
+    load.cameraIndex = options.cameraIndex;
+    load.lookFrom = toVec3(options.lookFrom);
+    load.lookAt = toVec3(options.lookAt);
+    load.up = toVec3(options.up);
+    load.fovDegrees = options.fovDegrees;
+    if (!options.env.empty()) {
+        if (auto rgb = parseRgb(options.env)) {
+            load.envColor = glm::vec3((*rgb)[0], (*rgb)[1], (*rgb)[2]);
+        } else {
+            load.envMap = options.env;
+        }
+    }
+    load.aspect = static_cast<float>(options.width) / static_cast<float>(options.height);
+    return load;
+}
+
+std::string scenePathFor(const CliOptions& options) {
+    return options.scenePath.empty() ? std::string(RT_DEFAULT_SCENE) : options.scenePath;
+}
+
+RenderResult runRenderJob(const Context& ctx, const CliOptions& options) {
+    if (options.testPattern) return runTestPattern(ctx, options);
+    RenderResult result;
+    auto loadStart = std::chrono::steady_clock::now();
+    scene::Scene scene = scene::loadScene(scenePathFor(options), sceneLoadOptions(options));
+    result.times.add("scene/load", msSince(loadStart), "host");
+    for (const std::string& warning : scene.warnings) std::fprintf(stderr, "warning: %s\n", warning.c_str());
+    if (scene.environment.equirectMap)
+        std::fprintf(stderr, "warning: --env %s: the preview renderer uses a constant environment; the map is "
+                             "not sampled yet\n", scene.environment.equirectMap->string().c_str());
+    if (options.sceneStats && !options.quiet) std::printf("%s\n", scene::formatLoadStats(scene).c_str());
+
+    // Refused up front rather than failing halfway through the build with an allocation error.
+    uint64_t needed = scene::sceneGpuBytes(scene) + static_cast<uint64_t>(options.width) * options.height * 64;
+    uint64_t available = ctx.info().deviceLocalBytes();
+    if (available > 0 && needed > available)
+        throw std::runtime_error("the scene needs about " + scene::humanBytes(needed) + " of device memory, but " +
+                                 ctx.info().name + " has " + scene::humanBytes(available));
+
+    BuildOptions bvhOptions = buildOptionsFrom(options);
+    PreviewRenderer renderer(ctx, bvhOptions);
+    PreviewSettings settings{options.width, options.height, options.samplesPerPixel, options.seed};
+    if (!options.noWarmup) {
+        // lavapipe compiles each shader at its first dispatch; a tiny run keeps that out of the stage times.
+        auto start = std::chrono::steady_clock::now();
+        renderer.render(scene, PreviewSettings{8, 8, 1, options.seed}, nullptr, nullptr);
+        result.times.add("setup/first-use", msSince(start), "host");
+    }
+    result.times.add("setup/pipelines", ctx.pipelineCreateMs(), "host");
+    GpuProfiler profiler(ctx);
+    PreviewStats stats;
+    result.image = renderer.render(scene, settings, &profiler, &result.times, &stats);
+    result.counters = {
+        {"scene/triangles", static_cast<double>(scene.triangles.size())},
+        {"bvh/nodes", static_cast<double>(stats.bvhNodes)},
+        {"bvh/bytes", static_cast<double>(stats.bvhBytes)},
+        {"bvh/build_peak_bytes", static_cast<double>(stats.buildBytes)},
+        {"trace/stack_entries", static_cast<double>(stats.traversalStack)},
+        {"frame/primary_rays", static_cast<double>(options.width) * options.height * options.samplesPerPixel},
+    };
     return result;
 }
 
@@ -70,10 +153,12 @@ void printDeviceList() {
     }
 }
 
-std::string timingsJson(const Context& ctx, const CliOptions& options, const StageTimes& times, double wallMs) {
+std::string timingsJson(const Context& ctx, const CliOptions& options, const RenderResult& result, double wallMs) {
     const DeviceInfo& d = ctx.info();
     nlohmann::json opts = nlohmann::json::object();
     for (const auto& [key, value] : options.describe()) opts[key] = value;
+    nlohmann::json counters = nlohmann::json::object();
+    for (const auto& [key, value] : result.counters) counters[key] = value;
     nlohmann::json report = {
         {"tool", "rendertool"},
         {"version", RT_VERSION},
@@ -87,8 +172,9 @@ std::string timingsJson(const Context& ctx, const CliOptions& options, const Sta
           {"api_version", d.apiVersionString()},
           {"subgroup_size", d.subgroupSize}}},
         {"options", opts},
-        {"stages", stageTimesToJson(times)},
-        {"gpu_total_ms", times.topLevelTotalMs("gpu")},
+        {"stages", stageTimesToJson(result.times)},
+        {"counters", counters},
+        {"gpu_total_ms", result.times.topLevelTotalMs("gpu")},
         {"wall_ms", wallMs},
     };
     return report.dump(2);

@@ -1,6 +1,8 @@
 #pragma once
 // parse -> RenderJob -> run -> report: everything main() does between parsing and printing.
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "app/cli_options.h"
 #include "engine/io/exr_image.h"
@@ -13,15 +15,17 @@ class Context;
 struct RenderResult {
     RgbaImage image;
     StageTimes times;
+    std::vector<std::pair<std::string, double>> counters;  // e.g. bvh/nodes, frame/primary_rays
 };
 
-// Runs the default job (the test image, until the path tracer exists) on `ctx`. With warm-up on, a tiny
-// unmeasured run first lets the driver compile every shader (lavapipe compiles at first dispatch), and
-// that cost is reported as the host stage setup/first-use.
+// Runs the job on `ctx`: the scene (default: the built-in Cornell box) through the preview renderer (GPU
+// BVH build, primary rays, eye-light shading), or the analytic test image with --test-pattern. With
+// warm-up on, a tiny unmeasured run first lets the driver compile every shader (lavapipe compiles at
+// first dispatch), and that cost is reported as the host stage setup/first-use.
 RenderResult runRenderJob(const Context& ctx, const CliOptions& options);
 
 void printDeviceList();
 // The full JSON report: tool, version, commit, device, driver, options, stages, wall clock.
-std::string timingsJson(const Context& ctx, const CliOptions& options, const StageTimes& times, double wallMs);
+std::string timingsJson(const Context& ctx, const CliOptions& options, const RenderResult& result, double wallMs);
 
 }  // namespace rt

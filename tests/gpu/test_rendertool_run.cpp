@@ -7,6 +7,8 @@
 #include <array>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
 #include <nlohmann/json.hpp>
 
 #include "engine/io/exr_image.h"
@@ -65,6 +67,13 @@ TEST(RendertoolRun, RendersTheDefaultJobWithMetadataAndTimings) {
         sawPipelines |= stage["name"] == "setup/pipelines";
     }
     EXPECT_TRUE(sawGpuStage && sawPipelines) << report.dump(1);
+    // The default job is the Cornell box through the GPU BVH build: every build stage is in the report.
+    std::set<std::string> names;
+    for (const auto& stage : report["stages"]) names.insert(stage["name"].get<std::string>());
+    for (const char* stage : {"bvh/bounds", "bvh/morton", "bvh/sort", "bvh/hierarchy", "bvh/layout", "bvh/boxes",
+                              "frame/camera_rays", "frame/trace/closest", "frame/shade", "setup/first-use"})
+        EXPECT_TRUE(names.count(stage)) << stage << " missing from\n" << report.dump(1);
+    EXPECT_EQ(report["counters"]["scene/triangles"].get<double>(), 32.0);
     // The pipeline cache landed in the user cache directory, keyed by device and driver.
     bool cacheFile = false;
     for (const auto& e : std::filesystem::recursive_directory_iterator(dir))
@@ -84,6 +93,26 @@ TEST(RendertoolRun, SameSeedGivesTheSameImage) {
     ASSERT_EQ(run("", common + "--seed 6 -o " + (dir / "c.exr").string()).exitCode, 0);
     EXPECT_EQ(rt::readExr(dir / "a.exr").rgba, rt::readExr(dir / "b.exr").rgba);
     EXPECT_NE(rt::readExr(dir / "a.exr").rgba, rt::readExr(dir / "c.exr").rgba);
+    std::filesystem::remove_all(dir);
+}
+
+TEST(RendertoolRun, TestPatternAndBothBuildersRender) {
+    auto dir = tempDir("modes");
+    std::string common = "-q --no-pipeline-cache --width 24 --height 16 --spp 1 ";
+    EXPECT_EQ(run("", common + "--test-pattern -o " + (dir / "t.exr").string()).exitCode, 0);
+    EXPECT_EQ(rt::readExr(dir / "t.exr").width, 24);
+    auto karras = run("", common + "--bvh karras -o " + (dir / "k.exr").string());
+    auto split = run("", common + "--bvh split-list --morton-bits 63 -o " + (dir / "s.exr").string());
+    ASSERT_EQ(karras.exitCode, 0) << karras.output;
+    ASSERT_EQ(split.exitCode, 0) << split.output;
+    // Both builders make a tree over the same triangles, so the primary hits and the image agree.
+    EXPECT_EQ(rt::readExr(dir / "k.exr").rgba, rt::readExr(dir / "s.exr").rgba);
+    auto badScene = dir / "bad.gltf";
+    std::ofstream(badScene) << "{ not json";
+    auto r = run("", common + badScene.string() + " -o " + (dir / "b.exr").string());
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.output.find("bad.gltf"), std::string::npos) << r.output;
+    EXPECT_FALSE(std::filesystem::exists(dir / "b.exr"));
     std::filesystem::remove_all(dir);
 }
 

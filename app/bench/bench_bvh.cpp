@@ -1,0 +1,381 @@
+// rendertool-bench bvh (issue 5): for each scene and builder configuration, the GPU build's per-stage
+// GPU times (timestamp scopes bvh/bounds ... bvh/layout, median of the timed runs) and total, Mtris/s,
+// BVH bytes per triangle and the builder's device memory (its peak: every buffer is allocated up front),
+// and the SAH cost (C_t = C_i = 1, normalised by the root's area, one triangle per leaf everywhere)
+// against our CPU binned-SAH builder and Embree 3's rtcBuildBVH at quality LOW (its Morton builder) and
+// MEDIUM (binned SAH), built in the same run from the same triangle boxes with 2 threads. Ratios follow
+// bench_common: ours / baseline, so above 1 is faster for Mtris/s and worse for SAH cost.
+// Every GPU tree is validated (engine/bvh/bvh_host.h) before it is measured.
+#include "app/bench/bench_bvh.h"
+
+#include <embree3/rtcore.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "engine/bvh/cpu_lbvh.h"
+#include "engine/bvh/cpu_sah_builder.h"
+#include "engine/bvh/gpu_scene_geometry.h"
+#include "engine/bvh/lbvh_builder.h"
+#include "engine/scene/gltf_loader.h"
+#include "engine/stats/stage_times.h"
+#include "engine/vk/command_recorder.h"
+#include "engine/vk/context.h"
+#include "engine/vk/gpu_profiler.h"
+
+namespace rt::bench {
+namespace {
+
+constexpr uint32_t kEmbreeThreads = 2;
+const char* const kStages[] = {"bvh/bounds",    "bvh/morton", "bvh/sort",
+                               "bvh/hierarchy", "bvh/layout", "bvh/boxes"};
+
+struct BenchScene {
+    std::string name;
+    std::vector<glm::vec3> positions;
+    std::vector<glm::uvec3> triangles;
+};
+
+// A grid of UV spheres with random radii and offsets: rings * segments * 2 triangles each, so the
+// triangle sizes vary with latitude and between spheres, unlike a uniform random soup.
+BenchScene sphereGrid(const std::string& name, glm::uvec3 grid, uint32_t rings, uint32_t segments,
+                      uint32_t seed) {
+    BenchScene s;
+    s.name = name;
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> radius(0.25f, 0.6f), jitter(-0.2f, 0.2f);
+    const float pi = 3.14159265f;
+    for (uint32_t gz = 0; gz < grid.z; ++gz)
+        for (uint32_t gy = 0; gy < grid.y; ++gy)
+            for (uint32_t gx = 0; gx < grid.x; ++gx) {
+                glm::vec3 centre(gx + jitter(rng), gy + jitter(rng), gz + jitter(rng));
+                float r = radius(rng);
+                uint32_t base = static_cast<uint32_t>(s.positions.size());
+                for (uint32_t i = 0; i <= rings; ++i) {
+                    float theta = pi * i / rings;
+                    for (uint32_t j = 0; j <= segments; ++j) {
+                        float phi = 2.0f * pi * j / segments;
+                        s.positions.push_back(centre + r * glm::vec3(std::sin(theta) * std::cos(phi),
+                                                                     std::cos(theta),
+                                                                     std::sin(theta) * std::sin(phi)));
+                    }
+                }
+                for (uint32_t i = 0; i < rings; ++i)
+                    for (uint32_t j = 0; j < segments; ++j) {
+                        uint32_t a = base + i * (segments + 1) + j, b = a + segments + 1;
+                        s.triangles.push_back({a, b, a + 1});
+                        s.triangles.push_back({a + 1, b, b + 1});
+                    }
+            }
+    return s;
+}
+
+std::vector<std::filesystem::path> sceneFiles() {
+    std::vector<std::filesystem::path> roots;
+    if (const char* env = std::getenv("RENDERTOOL_BENCH_SCENES")) {
+        std::string list = env;
+        for (size_t start = 0; start <= list.size();) {
+            size_t end = list.find(':', start);
+            if (end == std::string::npos) end = list.size();
+            if (end > start) roots.emplace_back(list.substr(start, end - start));
+            start = end + 1;
+        }
+    } else {
+        // The shared scenes sit beside the source tree (/work/shared/scenes for /work/main).
+        roots.push_back(
+            std::filesystem::path(__FILE__).parent_path().parent_path().parent_path().parent_path() /
+            "shared" / "scenes");
+    }
+    std::vector<std::filesystem::path> files;
+    for (const auto& root : roots) {
+        if (std::filesystem::is_regular_file(root)) {
+            files.push_back(root);
+            continue;
+        }
+        if (!std::filesystem::is_directory(root)) continue;
+        for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
+            std::string ext = entry.path().extension().string();
+            if (entry.is_regular_file() && (ext == ".gltf" || ext == ".glb")) files.push_back(entry.path());
+        }
+    }
+    std::sort(files.begin(), files.end());
+    return files;
+}
+
+// ---- Embree 3 through rtcBuildBVH, with node callbacks that keep the tree for its SAH cost ----
+
+struct EmbreeNode {
+    bool leaf;
+};
+struct EmbreeInner : EmbreeNode {
+    EmbreeNode* children[2];
+    RTCBounds bounds[2];
+};
+struct EmbreeLeaf : EmbreeNode {
+    uint32_t count;
+    uint32_t prims[1];  // count entries (allocated with room for all)
+};
+
+void* embreeCreateNode(RTCThreadLocalAllocator alloc, unsigned int childCount, void*) {
+    if (childCount != 2)
+        throw std::logic_error("Embree made a node with " + std::to_string(childCount) + " children");
+    auto* node = static_cast<EmbreeInner*>(rtcThreadLocalAlloc(alloc, sizeof(EmbreeInner), 16));
+    node->leaf = false;
+    return node;
+}
+void embreeSetChildren(void* node, void** children, unsigned int count, void*) {
+    for (unsigned int i = 0; i < count; ++i)
+        static_cast<EmbreeInner*>(node)->children[i] = static_cast<EmbreeNode*>(children[i]);
+}
+void embreeSetBounds(void* node, const RTCBounds** bounds, unsigned int count, void*) {
+    for (unsigned int i = 0; i < count; ++i) static_cast<EmbreeInner*>(node)->bounds[i] = *bounds[i];
+}
+void* embreeCreateLeaf(RTCThreadLocalAllocator alloc, const RTCBuildPrimitive* prims, size_t count, void*) {
+    auto* leaf = static_cast<EmbreeLeaf*>(
+        rtcThreadLocalAlloc(alloc, sizeof(EmbreeLeaf) + sizeof(uint32_t) * (count > 0 ? count - 1 : 0), 16));
+    leaf->leaf = true;
+    leaf->count = static_cast<uint32_t>(count);
+    for (size_t i = 0; i < count; ++i) leaf->prims[i] = prims[i].primID;
+    return leaf;
+}
+
+// Embree's tree in our layout: nodes numbered in depth-first order, root 0, leaves as primIndices ranges.
+BvhHost convertEmbree(const EmbreeNode* root, size_t primCount) {
+    BvhHost out;
+    if (root->leaf) throw std::logic_error("Embree's root is a leaf");
+    out.primIndices.reserve(primCount);
+    struct Item {
+        const EmbreeInner* node;
+        uint32_t id;
+    };
+    out.nodes.emplace_back();
+    std::vector<Item> stack = {{static_cast<const EmbreeInner*>(root), 0}};
+    while (!stack.empty()) {
+        Item item = stack.back();
+        stack.pop_back();
+        for (int side = 0; side < 2; ++side) {
+            const RTCBounds& b = item.node->bounds[side];
+            BvhChild child;
+            child.box = Aabb{{b.lower_x, b.lower_y, b.lower_z}, {b.upper_x, b.upper_y, b.upper_z}};
+            const EmbreeNode* c = item.node->children[side];
+            if (c->leaf) {
+                const auto* leaf = static_cast<const EmbreeLeaf*>(c);
+                child.index = static_cast<uint32_t>(out.primIndices.size());
+                child.count = leaf->count;
+                out.primIndices.insert(out.primIndices.end(), leaf->prims, leaf->prims + leaf->count);
+            } else {
+                child.index = static_cast<uint32_t>(out.nodes.size());
+                out.nodes.emplace_back();
+                stack.push_back({static_cast<const EmbreeInner*>(c), child.index});
+            }
+            setBvhChild(out.nodes[item.id], side, child);
+        }
+    }
+    return out;
+}
+
+struct EmbreeResult {
+    double buildMs = 0;
+    BvhHost bvh;
+};
+
+EmbreeResult buildEmbree(RTCDevice device, const std::vector<Aabb>& boxes, RTCBuildQuality quality,
+                         const BenchOptions& options) {
+    std::vector<RTCBuildPrimitive> prims(boxes.size());
+    auto fill = [&] {
+        for (size_t i = 0; i < boxes.size(); ++i)
+            prims[i] =
+                RTCBuildPrimitive{boxes[i].lo.x, boxes[i].lo.y, boxes[i].lo.z, 0u,
+                                  boxes[i].hi.x, boxes[i].hi.y, boxes[i].hi.z, static_cast<unsigned>(i)};
+    };
+    RTCBVH bvh = rtcNewBVH(device);
+    RTCBuildArguments args = rtcDefaultBuildArguments();
+    args.buildQuality = quality;
+    args.maxBranchingFactor = 2;
+    args.maxDepth = 1024;
+    args.minLeafSize = 1;
+    args.maxLeafSize = 1;  // one triangle per leaf, as the LBVH builders
+    args.bvh = bvh;
+    args.primitives = prims.data();
+    args.primitiveCount = prims.size();
+    args.primitiveArrayCapacity = prims.size();
+    args.createNode = embreeCreateNode;
+    args.setNodeChildren = embreeSetChildren;
+    args.setNodeBounds = embreeSetBounds;
+    args.createLeaf = embreeCreateLeaf;
+    EmbreeResult result;
+    void* root = nullptr;
+    // rtcBuildBVH reorders the primitive array, so it is refilled (untimed) before every build.
+    result.buildMs = medianMs(options.warmup, options.timedRuns(), [&] {
+        fill();
+        return wallMs([&] { root = rtcBuildBVH(&args); });
+    });
+    if (!root)
+        throw std::runtime_error("rtcBuildBVH failed: Embree error " +
+                                 std::to_string(rtcGetDeviceError(device)));
+    result.bvh = convertEmbree(static_cast<const EmbreeNode*>(root), boxes.size());
+    rtcReleaseBVH(bvh);
+    return result;
+}
+
+// ---- the GPU builds ----
+
+struct GpuResult {
+    std::map<std::string, double> stageMs;  // medians; "bvh" is the total
+    uint64_t deviceBytes = 0;
+    uint64_t bvhBytes = 0;
+    BvhHost bvh;
+};
+
+GpuResult buildGpu(const Context& ctx, const GpuSceneGeometry& geometry, const BuildOptions& buildOptions,
+                   const BenchOptions& options) {
+    LbvhBuilder builder(ctx, buildOptions);
+    GpuProfiler profiler(ctx);
+    CommandRecorder rec(ctx, &profiler);
+    std::map<std::string, std::vector<double>> samples;
+    for (uint32_t run = 0; run < options.warmup + options.timedRuns(); ++run) {
+        builder.record(rec, geometry);
+        StageTimes times;
+        rec.submitAndWait(&times);
+        if (run < options.warmup) continue;
+        for (const StageStat& s : times.stages()) samples[s.name].push_back(s.totalMs);
+    }
+    GpuResult r;
+    for (auto& [name, values] : samples) r.stageMs[name] = median(values);
+    r.deviceBytes = builder.deviceBytes() + geometry.positions.sizeBytes() + geometry.triangles.sizeBytes();
+    r.bvhBytes = builder.bvhBytes();
+    r.bvh = builder.download();
+    return r;
+}
+
+std::string configName(const BuildOptions& o) {
+    return (o.builder == BuilderKind::Karras ? "karras" : "split") + std::to_string(o.mortonBits) +
+           (o.centroid == CentroidKind::Barycenter ? "-barycenter" : "");
+}
+
+class BvhBench {
+public:
+    BvhBench(const BenchOptions& options, Context& ctx)
+        : options_(options), ctx_(ctx), reporter_("bvh", options, ctx), device_(rtcNewDevice("threads=2")) {
+        if (!device_) throw std::runtime_error("rtcNewDevice failed: is Embree 3 installed?");
+    }
+    ~BvhBench() { rtcReleaseDevice(device_); }
+
+    int run() {
+        reporter_.header("GPU: timestamp scopes, median of " + std::to_string(options_.timedRuns()) +
+                         " runs after " + std::to_string(options_.warmup) +
+                         " warm-up; Embree 3 rtcBuildBVH (" + std::to_string(kEmbreeThreads) +
+                         " threads, wall clock) and CPU binned SAH (1 thread) from the same triangle boxes; "
+                         "SAH cost C_t = C_i = 1 over the root's area, 1 triangle per leaf");
+        std::vector<std::filesystem::path> files = sceneFiles();
+        for (const auto& file : files) {
+            std::string stem = file.stem().string();
+            if (options_.quick && stem != "teapot" && stem != "chinesedragon") continue;
+            scene::Scene loaded = scene::loadScene(file);
+            runScene(BenchScene{stem, std::move(loaded.positions), std::move(loaded.triangles)});
+        }
+        runScene(sphereGrid("spheres-1M", {4, 4, 4}, 64, 128, 1));
+        if (!options_.quick) runScene(sphereGrid("spheres-4M", {8, 8, 4}, 64, 128, 2));
+        return failed_ ? 1 : 0;
+    }
+
+private:
+    void runScene(const BenchScene& s) {
+        const uint64_t n = s.triangles.size();
+        if (n < 2) return;
+        std::vector<Aabb> boxes = triangleBoxes(s.positions, s.triangles);
+        EmbreeResult low = buildEmbree(device_, boxes, RTC_BUILD_QUALITY_LOW, options_);
+        EmbreeResult medium = buildEmbree(device_, boxes, RTC_BUILD_QUALITY_MEDIUM, options_);
+        BvhHost cpuSah;
+        double cpuSahMs = wallMs([&] { cpuSah = buildBinnedSahCpu(boxes); });
+        double lowSah = checkedSah(low.bvh, boxes, "embree-low/" + s.name);
+        double mediumSah = checkedSah(medium.bvh, boxes, "embree-medium/" + s.name);
+        double cpuSahCost = checkedSah(cpuSah, boxes, "cpu-sah/" + s.name);
+        const double lowMtris = n / (low.buildMs * 1e3);
+        reporter_.report({"embree-low/" + s.name, n, "Mtris/s", lowMtris, "", 0, "Morton builder"});
+        reporter_.report(
+            {"embree-medium/" + s.name, n, "Mtris/s", n / (medium.buildMs * 1e3), "", 0, "binned SAH"});
+        reporter_.report({"cpu-sah/" + s.name, n, "Mtris/s", n / (cpuSahMs * 1e3), "", 0, "1 thread"});
+        reporter_.report({"embree-low/" + s.name + "/sah", n, "SAH", lowSah, "embree-medium", mediumSah, ""});
+        reporter_.report(
+            {"cpu-sah/" + s.name + "/sah", n, "SAH", cpuSahCost, "embree-medium", mediumSah, ""});
+
+        GpuSceneGeometry geometry = GpuSceneGeometry::upload(ctx_, s.positions, s.triangles);
+        std::vector<BuildOptions> configs = {{BuilderKind::Karras, 30},
+                                             {BuilderKind::Karras, 63},
+                                             {BuilderKind::Karras, 30, CentroidKind::Barycenter},
+                                             {BuilderKind::SplitList, 30},
+                                             {BuilderKind::SplitList, 63}};
+        for (const BuildOptions& o : configs) {
+            std::string name = configName(o) + "/" + s.name;
+            if (options_.quick && o.builder == BuilderKind::SplitList && o.mortonBits == 63) continue;
+            GpuResult g;
+            try {
+                g = buildGpu(ctx_, geometry, o, options_);
+            } catch (const std::runtime_error& e) {
+                // The split list's marker list can outgrow the device (its bytes grow with 3k n).
+                std::fprintf(stderr, "rendertool-bench: %s skipped: %s\n", name.c_str(), e.what());
+                reporter_.report({name, n, "skipped", 0, "", 0, e.what()});
+                continue;
+            }
+            double total = g.stageMs["bvh"];
+            double mtris = n / (total * 1e3);
+            reporter_.report(
+                {name, n, "Mtris/s", mtris, "embree-low", lowMtris, "GPU total " + fmt(total) + " ms"});
+            for (const char* stage : kStages)
+                reporter_.report({name + "/" + stage, n, "ms", g.stageMs[stage], "", 0, ""});
+            reporter_.report(
+                {name + "/bvh", n, "ms", total, "embree-low", low.buildMs, "GPU total; ratio < 1 is faster"});
+            double sah = checkedSah(g.bvh, boxes, name);
+            reporter_.report({name + "/sah", n, "SAH", sah, "embree-low", lowSah, "ratio <= 1: no worse"});
+            reporter_.report({name + "/sah", n, "SAH", sah, "embree-medium", mediumSah, ""});
+            reporter_.report({name + "/sah", n, "SAH", sah, "cpu-binned-sah", cpuSahCost, ""});
+            reporter_.report(
+                {name + "/bytes", n, "B/tri", double(g.bvhBytes) / n, "", 0, "nodes + primIndices"});
+            reporter_.report({name + "/memory", n, "MiB", g.deviceBytes / 1048576.0, "", 0,
+                              "device memory during the build, scene included"});
+        }
+    }
+
+    double checkedSah(const BvhHost& bvh, const std::vector<Aabb>& boxes, const std::string& what) {
+        std::string error = validateBvh(bvh, boxes);
+        if (!error.empty()) {
+            std::fprintf(stderr, "rendertool-bench: %s: invalid tree: %s\n", what.c_str(), error.c_str());
+            failed_ = true;
+        }
+        return sahCost(bvh);
+    }
+
+    static std::string fmt(double v) {
+        char buf[32];
+        std::snprintf(buf, sizeof(buf), "%.2f", v);
+        return buf;
+    }
+
+    const BenchOptions& options_;
+    Context& ctx_;
+    Reporter reporter_;
+    RTCDevice device_;
+    bool failed_ = false;
+};
+
+}  // namespace
+
+int runBvhBench(const BenchOptions& options) {
+    ContextOptions contextOptions;
+    contextOptions.deviceSelector = options.device;
+    contextOptions.validation = options.validation;
+    Context ctx(contextOptions);
+    BvhBench bench(options, ctx);
+    return bench.run();
+}
+
+}  // namespace rt::bench

@@ -1,0 +1,106 @@
+#include "engine/passes/trace_kernel_pass.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "engine/vk/buffer.h"
+#include "engine/vk/command_recorder.h"
+#include "engine/vk/context.h"
+#include "shaders/shared/ray.h"
+
+namespace rt {
+namespace {
+void requireBytes(const Buffer* buffer, uint64_t bytes, const std::string& what, const std::string& shader) {
+    if (!buffer) throw std::logic_error(shader + ": no " + what + " buffer");
+    if (buffer->sizeBytes() < bytes)
+        throw std::logic_error(shader + ": " + what + " buffer '" + buffer->name() + "' holds " +
+                               std::to_string(buffer->sizeBytes()) + " bytes, needs " +
+                               std::to_string(bytes));
+}
+}  // namespace
+
+std::vector<BindingDesc> traceGeometryBindings() {
+    return {{gpu::kTraceBindingNodes, BindingKind::UniformTexelBuffer},
+            {gpu::kTraceBindingTriangles, BindingKind::UniformTexelBuffer}};
+}
+
+uint32_t traceGroupStatsCount(const Context& ctx, uint32_t rayCount) {
+    uint32_t subgroup = ctx.subgroupSize();
+    return (rayCount + subgroup - 1) / subgroup;
+}
+
+TraceKernelPass::TraceKernelPass(const Context& ctx, const std::string& shader, uint32_t resultBytes,
+                                 const TracePassOptions& options)
+    : layoutSet_(ctx, traceGeometryBindings(), shader + "/layout"),
+      options_(options),
+      resultBytes_(resultBytes),
+      shader_(shader) {
+    if (options.stackEntries == 0)
+        throw std::invalid_argument(shader + ": the stack needs at least one entry");
+    if (options.loop > gpu::kTraceLoopStepLeaves)
+        throw std::invalid_argument(shader + ": unknown loop structure " + std::to_string(options.loop));
+    uint32_t subgroup = ctx.subgroupSize();
+    if (options.workgroupSize % subgroup != 0)
+        throw std::invalid_argument(shader + ": workgroup size " + std::to_string(options.workgroupSize) +
+                                    " is not a multiple of the subgroup size " + std::to_string(subgroup));
+    // The stack beyond the register window lives in shared memory, one column per invocation.
+    uint32_t memoryEntries =
+        std::max(options.stackEntries, gpu::kTraceRegisterWindow + 1) - gpu::kTraceRegisterWindow;
+    uint32_t workgroup = options.workgroupSize;
+    auto sharedBytes = [&](uint32_t wg) { return uint64_t{memoryEntries} * wg * 4; };
+    while (sharedBytes(workgroup) > ctx.info().maxComputeSharedMemoryBytes && workgroup / 2 >= subgroup &&
+           (workgroup / 2) % subgroup == 0)
+        workgroup /= 2;
+    if (sharedBytes(workgroup) > ctx.info().maxComputeSharedMemoryBytes)
+        throw std::runtime_error(
+            shader + ": a traversal stack of " + std::to_string(options.stackEntries) +
+            " entries does not fit the device's " + std::to_string(ctx.info().maxComputeSharedMemoryBytes) +
+            " bytes of shared memory even with workgroups of " + std::to_string(workgroup));
+    options_.workgroupSize = workgroup;
+    pipeline_ = ComputePipeline(ctx, PipelineDesc{shader,
+                                                  workgroup,
+                                                  sizeof(gpu::TracePush),
+                                                  {memoryEntries, options.statistics ? 1u : 0u, options.loop},
+                                                  {layoutSet_.layout()}});
+}
+
+void TraceKernelPass::record(CommandRecorder& rec, const TraceGeometryView& geometry,
+                             const TraceLaunch& launch, const char* scopeName) const {
+    if (geometry.set == VK_NULL_HANDLE) throw std::logic_error(shader_ + ": no geometry");
+    if (geometry.stackEntries > options_.stackEntries)
+        throw std::logic_error(shader_ + ": the tree needs " + std::to_string(geometry.stackEntries) +
+                               " stack entries, the pass was built with " +
+                               std::to_string(options_.stackEntries));
+    uint64_t n = launch.rayCount;
+    requireBytes(launch.rays, n * sizeof(gpu::Ray), "rays", shader_);
+    requireBytes(launch.results, n * resultBytes_, "results", shader_);
+    gpu::TracePush push{};
+    push.rays = launch.rays->address();
+    push.hits = launch.results->address();
+    if (launch.deviceRayCount) {
+        requireBytes(launch.deviceRayCount, launch.deviceRayCountOffset + 4, "ray count", shader_);
+        push.rayCountAddress = launch.deviceRayCount->address() + launch.deviceRayCountOffset;
+    }
+    if (launch.truncated) {
+        requireBytes(launch.truncated, 4, "truncated counter", shader_);
+        push.truncated = launch.truncated->address();
+    }
+    if (options_.statistics) {
+        requireBytes(launch.rayStats, n * sizeof(gpu::TraceRayStats), "ray statistics", shader_);
+        requireBytes(
+            launch.groupStats,
+            uint64_t{traceGroupStatsCount(rec.context(), launch.rayCount)} * sizeof(gpu::TraceGroupStats),
+            "group statistics", shader_);
+        push.rayStats = launch.rayStats->address();
+        push.groupStats = launch.groupStats->address();
+    }
+    push.rayCount = launch.rayCount;
+    push.rootIndex = geometry.rootIndex;
+    auto scope = rec.scope(scopeName);
+    rec.bind(pipeline_);
+    rec.bindSet(geometry.set);
+    rec.push(push);
+    rec.dispatchThreads(n);
+}
+
+}  // namespace rt

@@ -1,0 +1,128 @@
+#include "engine/render/preview_renderer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <optional>
+#include <vector>
+
+#include "engine/bvh/gpu_scene_geometry.h"
+#include "engine/bvh/lbvh_builder.h"
+#include "engine/passes/camera_rays_pass.h"
+#include "engine/passes/preview_shade_pass.h"
+#include "engine/passes/trace_closest_pass.h"
+#include "engine/passes/trace_gather_pass.h"
+#include "engine/scene/scene.h"
+#include "engine/stats/stage_times.h"
+#include "engine/trace/trace_geometry.h"
+#include "engine/vk/buffer.h"
+#include "engine/vk/command_recorder.h"
+#include "engine/vk/context.h"
+
+namespace rt {
+
+struct PreviewRenderer::Impl {
+    const Context& ctx;
+    LbvhBuilder builder;
+    TraceGatherPass gather;
+    CameraRaysPass cameraRays;
+    PreviewShadePass shade;
+    // Built on first use: its stack size depends on the tree's depth bound.
+    std::optional<TraceClosestPass> trace;
+
+    Impl(const Context& c, const BuildOptions& options)
+        : ctx(c), builder(c, options), gather(c), cameraRays(c), shade(c) {}
+};
+
+PreviewRenderer::PreviewRenderer(const Context& ctx, const BuildOptions& bvhOptions)
+    : impl_(std::make_unique<Impl>(ctx, bvhOptions)) {}
+
+PreviewRenderer::~PreviewRenderer() = default;
+
+namespace {
+double msSince(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+}  // namespace
+
+RgbaImage PreviewRenderer::render(const scene::Scene& scene, const PreviewSettings& settings, GpuProfiler* profiler,
+                                  StageTimes* times, PreviewStats* stats) {
+    const Context& ctx = impl_->ctx;
+    auto uploadStart = std::chrono::steady_clock::now();
+    GpuSceneGeometry geometry = GpuSceneGeometry::upload(ctx, scene);
+
+    std::vector<glm::vec4> normals(scene.normals.size());
+    for (size_t i = 0; i < normals.size(); ++i) normals[i] = glm::vec4(scene.normals[i], 0.0f);
+    Buffer normalBuffer(ctx, normals.size() * sizeof(glm::vec4), MemoryUsage::DeviceLocal, "scene/normals");
+    normalBuffer.upload(normals);
+    Buffer materialIds(ctx, scene.triangleMaterials.size() * 4, MemoryUsage::DeviceLocal, "scene/triangle-materials");
+    materialIds.upload(scene.triangleMaterials);
+    std::vector<gpu::PreviewMaterial> materials;
+    for (const scene::Material& m : scene.materials)
+        materials.push_back({m.baseColorFactor, glm::vec4(m.emissive, 0.0f)});
+    Buffer materialBuffer(ctx, materials.size() * sizeof(gpu::PreviewMaterial), MemoryUsage::DeviceLocal,
+                          "scene/preview-materials");
+    materialBuffer.upload(materials);
+    if (times) times->add("scene/upload", msSince(uploadStart), "host");
+
+    const uint64_t pixels = static_cast<uint64_t>(settings.width) * settings.height;
+    Buffer rays(ctx, pixels * sizeof(gpu::Ray), MemoryUsage::DeviceLocal, "frame/rays");
+    Buffer hits(ctx, pixels * sizeof(gpu::Hit), MemoryUsage::DeviceLocal, "frame/hits");
+    Buffer image(ctx, pixels * 16, MemoryUsage::DeviceLocal, "frame/image");
+
+    CommandRecorder rec(ctx, profiler);
+    impl_->builder.record(rec, geometry);
+    rec.barrier();
+    TraceGpuBvh gpuBvh = traceGpuBvh(impl_->builder.bvh(), geometry);
+    TraceGeometry traceGeometry(ctx, rec, impl_->gather, gpuBvh);
+    rec.barrier();
+    uint32_t stackNeed = traceGeometry.view().stackEntries;
+    if (!impl_->trace || impl_->trace->options().stackEntries < stackNeed) {
+        TracePassOptions options;
+        options.stackEntries = std::max(kDefaultTraceStackEntries, stackNeed);
+        impl_->trace.emplace(ctx, options);
+    }
+
+    gpu::PreviewShadePush shadePush{};
+    shadePush.rays = rays.address();
+    shadePush.hits = hits.address();
+    shadePush.normals = normalBuffer.address();
+    shadePush.triangles = geometry.triangles.address();
+    shadePush.triangleMaterials = materialIds.address();
+    shadePush.materials = materialBuffer.address();
+    shadePush.image = image.address();
+    shadePush.environment = glm::vec4(scene.environment.radiance, 0.0f);
+    shadePush.pixelCount = static_cast<uint32_t>(pixels);
+    shadePush.sampleWeight = 1.0f / static_cast<float>(settings.samplesPerPixel);
+    TraceLaunch launch;
+    launch.rays = &rays;
+    launch.results = &hits;
+    launch.rayCount = static_cast<uint32_t>(pixels);
+    {
+        auto frame = rec.scope("frame");
+        rec.fill(image, 0);
+        rec.barrier();
+        for (uint32_t s = 0; s < settings.samplesPerPixel; ++s) {
+            impl_->cameraRays.record(rec, scene.camera, rays, settings.width, settings.height, s, settings.seed);
+            rec.barrier();
+            impl_->trace->record(rec, traceGeometry.view(), launch);
+            rec.barrier();
+            impl_->shade.record(rec, shadePush);
+            rec.barrier();
+        }
+    }
+    rec.submitAndWait(times);
+
+    if (stats) {
+        stats->bvhNodes = impl_->builder.bvh().nodeCount;
+        stats->bvhBytes = impl_->builder.bvhBytes();
+        stats->buildBytes = impl_->builder.deviceBytes();
+        stats->traversalStack = stackNeed;
+    }
+    RgbaImage out;
+    out.width = static_cast<int>(settings.width);
+    out.height = static_cast<int>(settings.height);
+    out.rgba = image.download<float>(pixels * 4);
+    return out;
+}
+
+}  // namespace rt

@@ -1,0 +1,281 @@
+// Closest-hit and any-hit traversal of the binary BVH of shaders/shared/bvh_node.h, for any pass that
+// traces (trace_closest.comp, trace_any.comp, the path tracer's extend and shadow stages).
+//
+// Stack-based, nearer child first (Aila and Laine, "Understanding the Efficiency of Ray Traversal on
+// GPUs", HPG 2009). A node step fetches one node (4 texels), tests both child boxes (lib/intersect.glsl),
+// queues the hit leaf children's triangle ranges nearer first, goes on to the nearer hit inner child and
+// pushes the farther one; with no inner child to visit it pops. Only inner nodes are pushed.
+//
+// What lavapipe (llvmpipe, 8 lanes) does with this code decides its shape: every statement of a loop body
+// runs once per iteration for all lanes, under a mask (both sides of every divergent if, and the body of
+// an inner loop that no lane enters); only the loop back-edges branch. An indexed private or shared
+// array access becomes a loop over the 8 lanes. Measured on sampleroom and chinesedragon, paired runs in
+// one process, LP_NUM_THREADS=1, Mrays/s (details and the method in docs/trace.md):
+//                                         dragon primary  dragon diffuse  room primary  room diffuse
+//   private-array stack (first version)             4.71            0.83          1.60          1.47
+//   shared-memory stack                             6.14            1.12          2.39          1.92
+//   + push and pop without branches                 6.86            1.30          2.32          2.25
+//   + 8-entry register window (below)               6.95            1.27          2.42          2.35
+// Loop structure (kTraceLoop*, a specialization constant; same node and triangle steps in all four):
+//   while-while                                     6.84            1.12          2.92          2.72
+//   if-if                                           7.04            1.12          2.27          2.43
+//   speculative (the default)                       7.25            1.44          2.90          2.90
+//   step-leaves                                     6.91            1.14          2.37          2.28
+// Speculative traversal keeps lanes that already hold leaves stepping through nodes until every lane
+// holds one; the triangle loop then runs with more lanes active (leaf-loop utilization 20% -> 40% on
+// diffuse rays), and on lavapipe a loop iteration costs the same however few lanes are active.
+//
+// Stack: the top kTraceRegisterWindow entries live in registers (a shift register: a push or pop is 8
+// selects), the rest in shared memory (kTraceStackSize entries per lane, a specialization constant the
+// pass sizes from the tree's stack need minus the window). A push that does not fit is not made: the
+// ray is marked truncated, so a wrong depth bound shows up as a counted error, never as corruption.
+//
+// lavapipe's loop limiter: llvmpipe ends every loop of an 8-lane group once the group has run 65535 loop
+// iterations in total, silently. A ray that ends that way still has work queued; trace kernels count such
+// rays (TracePush::truncated). The busiest subgroups of the trace bench stay below 1000 (docs/trace.md).
+//
+// Alpha masks: a shader that defines RT_TRACE_ALPHA_HOOK before including this file must define
+//   bool traceAlphaAccepts(uint triangleId, vec2 barycentrics)
+// which decides whether a candidate hit on a kTraceTriangleAlphaMasked triangle counts. Without the hook
+// those triangles are opaque.
+#ifndef RT_LIB_TRAVERSE_GLSL
+#define RT_LIB_TRAVERSE_GLSL
+
+#extension GL_KHR_shader_subgroup_ballot : require
+#extension GL_KHR_shader_subgroup_vote : require
+#extension GL_KHR_shader_subgroup_arithmetic : require
+
+#include "shared/bvh_node.h"
+#include "shared/ray.h"
+#include "shared/trace.h"
+#include "lib/intersect.glsl"
+
+#ifndef RT_TRACE_SET
+#define RT_TRACE_SET 0
+#endif
+layout(set = RT_TRACE_SET, binding = 0) uniform samplerBuffer traceNodes;      // kTraceBindingNodes
+layout(set = RT_TRACE_SET, binding = 1) uniform samplerBuffer traceTriangles;  // kTraceBindingTriangles
+
+layout(constant_id = 2) const uint kTraceStackSize = 56;      // kTraceSpecStackSize: shared entries per lane
+layout(constant_id = 3) const bool kTraceStatistics = false;  // kTraceSpecStatistics
+layout(constant_id = 4) const uint kTraceLoop = 2;            // kTraceSpecLoop
+
+const uint kTraceDone = 0xFFFFFFFFu;  // `node` once the stack is exhausted (= kBvhInvalidIndex)
+// Leaf ranges a lane may hold untested: one node step queues at most two, and the speculative loop lets a
+// lane that holds two take one more step.
+const uint kTraceQueueSlots = kTraceLoop == kTraceLoopSpeculative ? 4u : 2u;
+
+struct TraceCounters {
+    uint nodes;
+    uint triangles;
+    uint iterations;
+    uint nodeIterations;  // the TraceGroupStats fields, spread over the elected lanes; summed at the end
+    uint nodeActiveLanes;
+    uint leafIterations;
+    uint leafActiveLanes;
+};
+
+TraceCounters traceCountersZero() { return TraceCounters(0u, 0u, 0u, 0u, 0u, 0u, 0u); }
+
+// One ballot per loop iteration; the lane that subgroupElect picks adds it to its own counters.
+void traceCountIteration(inout TraceCounters c, bool leafLoop) {
+    if (!kTraceStatistics) return;
+    uint lanes = subgroupBallotBitCount(subgroupBallot(true));
+    c.iterations++;
+    if (subgroupElect()) {
+        if (leafLoop) {
+            c.leafIterations++;
+            c.leafActiveLanes += lanes;
+        } else {
+            c.nodeIterations++;
+            c.nodeActiveLanes += lanes;
+        }
+    }
+}
+
+// The stack below the register window. Entry i of invocation l sits at i * kWorkgroupSize + l, so the
+// lanes of one step touch consecutive words.
+shared uint traceSharedStack[kTraceStackSize * kWorkgroupSize];
+#define traceStackEntry(i) traceSharedStack[(i) * kWorkgroupSize + gl_LocalInvocationIndex]
+
+struct TraceState {
+    uint node;      // next inner node to fetch, kTraceDone when there is none
+    uvec4 w0, w1;   // the register window: w0.x is the top of the stack, w1.w the oldest entry
+    uint windowCount;
+    uint memCount;  // entries below the window, in traceSharedStack
+    bool overflow;  // a push did not fit (the pass was built for a shallower tree)
+    uint queueLen;  // leaf ranges waiting: q0 is tested first
+    uvec2 q0, q1, q2, q3;  // (first slot, triangles left)
+    Hit hit;        // best hit so far; hit.t is the current tMax
+};
+
+// Appends the leaf ranges a (if hasA) and b (if hasB), in that order, without branches.
+void traceQueuePush(inout TraceState s, bool hasA, uvec2 a, bool hasB, uvec2 b) {
+    uvec2 first = hasA ? a : b;
+    if (kTraceQueueSlots == 2u) {
+        s.q0 = first;  // the queue is empty whenever the non-speculative loops step
+        s.q1 = b;
+    } else {
+        bool one = hasA || hasB, two = hasA && hasB;
+        uint n = s.queueLen;
+        s.q0 = (n == 0u && one) ? first : s.q0;
+        s.q1 = (n == 1u && one) ? first : ((n == 0u && two) ? b : s.q1);
+        s.q2 = (n == 2u && one) ? first : ((n == 1u && two) ? b : s.q2);
+        s.q3 = (n == 3u && one) ? first : ((n == 2u && two) ? b : s.q3);
+    }
+    s.queueLen += uint(hasA) + uint(hasB);
+}
+
+// Tests the next queued triangle. Returns true when it was hit (for any-hit: the ray is finished).
+bool traceTriangleStep(inout TraceState s, TraceRay r, inout TraceCounters c) {
+    int base = int(s.q0.x * kTraceTexelsPerTriangle);
+    vec4 t0 = texelFetch(traceTriangles, base);
+    vec4 t1 = texelFetch(traceTriangles, base + 1);
+    vec4 t2 = texelFetch(traceTriangles, base + 2);
+    if (kTraceStatistics) c.triangles++;
+    s.q0 += uvec2(1u, 0xFFFFFFFFu);  // next slot, one triangle fewer
+    bool rangeDone = s.q0.y == 0u;
+    s.q0 = rangeDone ? s.q1 : s.q0;
+    if (kTraceQueueSlots > 2u) {
+        s.q1 = rangeDone ? s.q2 : s.q1;
+        s.q2 = rangeDone ? s.q3 : s.q2;
+    }
+    s.queueLen -= rangeDone ? 1u : 0u;
+    float t;
+    vec2 bary;
+    bool hit = intersectTriangle(r, t0.xyz, t1.xyz, t2.xyz, s.hit.t, t, bary);
+#ifdef RT_TRACE_ALPHA_HOOK
+    if (hit && (floatBitsToUint(t1.w) & kTraceTriangleAlphaMasked) != 0u)
+        hit = traceAlphaAccepts(floatBitsToUint(t0.w), bary);
+#endif
+    if (hit) s.hit = Hit(t, floatBitsToUint(t0.w), bary);
+    return hit;
+}
+
+void traceNodeStep(inout TraceState s, TraceRay r, inout TraceCounters c) {
+    int base = int(s.node * kTraceTexelsPerNode);
+    vec4 lmin = texelFetch(traceNodes, base);
+    vec4 lmax = texelFetch(traceNodes, base + 1);
+    vec4 rmin = texelFetch(traceNodes, base + 2);
+    vec4 rmax = texelFetch(traceNodes, base + 3);
+    if (kTraceStatistics) c.nodes++;
+    float tl = intersectBox(r, lmin.xyz, lmax.xyz, s.hit.t);
+    float tr = intersectBox(r, rmin.xyz, rmax.xyz, s.hit.t);
+    bool hitL = tl != kTraceMissed;
+    bool hitR = tr != kTraceMissed;
+    uint idxL = floatBitsToUint(lmin.w), cntL = floatBitsToUint(lmax.w);
+    uint idxR = floatBitsToUint(rmin.w), cntR = floatBitsToUint(rmax.w);
+    bool leftFirst = tl <= tr;
+    // Leaf children go to the queue, nearer first.
+    bool leafL = hitL && cntL != 0u, leafR = hitR && cntR != 0u;
+    traceQueuePush(s, leftFirst ? leafL : leafR, leftFirst ? uvec2(idxL, cntL) : uvec2(idxR, cntR),
+                   leftFirst ? leafR : leafL, leftFirst ? uvec2(idxR, cntR) : uvec2(idxL, cntL));
+    // Inner children: visit the nearer, push the farther; with neither, pop. Written as selects, since
+    // lavapipe would run every branch of an if-else chain anyway.
+    bool innerL = hitL && cntL == 0u, innerR = hitR && cntR == 0u;
+    bool push = innerL && innerR;
+    bool pop = !innerL && !innerR;
+    // A push onto a full window first moves the window's oldest entry to shared memory.
+    if (push && s.windowCount == kTraceRegisterWindow) {
+        if (s.memCount < kTraceStackSize) traceStackEntry(s.memCount) = s.w1.w;
+        s.overflow = s.overflow || s.memCount == kTraceStackSize;
+        s.memCount = min(s.memCount + 1u, kTraceStackSize);
+    }
+    if (push) {
+        s.w1 = uvec4(s.w0.w, s.w1.xyz);
+        s.w0 = uvec4(leftFirst ? idxR : idxL, s.w0.xyz);
+    }
+    s.windowCount = push ? min(s.windowCount + 1u, kTraceRegisterWindow) : s.windowCount;
+    uint top = s.w0.x;
+    bool popWindow = pop && s.windowCount > 0u;
+    bool popMemory = pop && s.windowCount == 0u && s.memCount > 0u;
+    if (popMemory) {
+        s.memCount--;
+        top = traceStackEntry(s.memCount);
+    }
+    if (popWindow) {
+        s.w0 = uvec4(s.w0.yzw, s.w1.x);
+        s.w1 = uvec4(s.w1.yzw, 0u);
+        s.windowCount--;
+    }
+    uint visit = push ? (leftFirst ? idxL : idxR) : (innerL ? idxL : idxR);
+    s.node = pop ? ((popWindow || popMemory) ? top : kTraceDone) : visit;
+}
+
+// The traversal core. `anyHit` is a constant at every call site, so each kernel keeps one branch.
+// `truncated`: the ray ended with work left (loop limiter) or a push did not fit.
+Hit traceRay(Ray ray, uint root, const bool anyHit, inout TraceCounters c, out bool truncated) {
+    TraceRay r = makeTraceRay(ray.originTMin.xyz, ray.directionTMax.xyz, ray.originTMin.w);
+    TraceState s;
+    s.node = root;
+    s.w0 = s.w1 = uvec4(0u);
+    s.windowCount = 0u;
+    s.memCount = 0u;
+    s.overflow = false;
+    s.queueLen = 0u;
+    s.q0 = s.q1 = s.q2 = s.q3 = uvec2(0u);
+    s.hit = Hit(ray.directionTMax.w, kHitMiss, vec2(0.0));
+    if (kTraceLoop == kTraceLoopIfIf) {
+        // One flat loop: every iteration costs a node step plus a triangle test (both branches run).
+        while (s.node != kTraceDone || s.queueLen > 0u) {
+            if (s.queueLen > 0u) {
+                traceCountIteration(c, /* leafLoop = */ true);
+                if (traceTriangleStep(s, r, c) && anyHit) {
+                    s.node = kTraceDone;
+                    s.queueLen = 0u;
+                }
+            } else {
+                traceCountIteration(c, /* leafLoop = */ false);
+                traceNodeStep(s, r, c);
+            }
+        }
+    } else {
+        while (s.node != kTraceDone || s.queueLen > 0u) {
+            if (kTraceLoop == kTraceLoopStepLeaves) {
+                // One node step, then the leaves it found.
+                if (s.node != kTraceDone) {
+                    traceCountIteration(c, false);
+                    traceNodeStep(s, r, c);
+                }
+            } else {
+                // While-while: step until this lane holds a leaf. Speculative: until every lane still
+                // stepping holds one, as long as the queue has room for another step's two leaves.
+                while (s.node != kTraceDone && s.queueLen + 2u <= kTraceQueueSlots) {
+                    traceCountIteration(c, false);
+                    traceNodeStep(s, r, c);
+                    if (kTraceLoop == kTraceLoopSpeculative && subgroupAll(s.queueLen > 0u)) break;
+                }
+            }
+            while (s.queueLen > 0u) {
+                traceCountIteration(c, true);
+                if (traceTriangleStep(s, r, c) && anyHit) {
+                    s.node = kTraceDone;
+                    s.queueLen = 0u;
+                }
+            }
+        }
+    }
+    truncated = s.overflow || s.node != kTraceDone || s.queueLen > 0u;
+    return s.hit;
+}
+
+Hit traceClosestHit(Ray ray, uint root, inout TraceCounters c, out bool truncated) {
+    return traceRay(ray, root, false, c, truncated);
+}
+
+// The first hit found within (tMin, tMax) ends the ray: its triangle id, or kHitMiss.
+uint traceAnyHit(Ray ray, uint root, inout TraceCounters c, out bool truncated) {
+    return traceRay(ray, root, true, c, truncated).triangle;
+}
+
+// Statistics epilogue, in uniform control flow (every lane of the subgroup, traced or not): sums the
+// counters over the subgroup and writes its TraceGroupStats, for subgroups that hold rays < rayCapacity.
+void traceWriteGroupStats(TraceCounters c, uint64_t groupStats, uint rayCapacity) {
+    if (!kTraceStatistics) return;
+    uvec4 sums = subgroupAdd(uvec4(c.nodeIterations, c.nodeActiveLanes, c.leafIterations, c.leafActiveLanes));
+    uint subgroup = linearGroupIndex() * (kWorkgroupSize / gl_SubgroupSize) + gl_SubgroupID;
+    if (subgroupElect() && subgroup * gl_SubgroupSize < rayCapacity)
+        TraceGroupStatsArray(groupStats).v[subgroup] = TraceGroupStats(sums.x, sums.y, sums.z, sums.w);
+}
+
+#endif

@@ -1,0 +1,23 @@
+#version 460
+// Test kernel (tests/gpu/test_trace_robustness.cpp): trace_any.comp with the alpha hook of
+// lib/traverse.glsl defined, accepting a hit on an alpha-masked triangle only where its first
+// barycentric is below 0.5, a rule the CPU reference (trace::AlphaMask) repeats.
+#extension GL_GOOGLE_include_directive : require
+#include "shared/trace.h"
+#include "lib/common.glsl"
+
+#define RT_TRACE_ALPHA_HOOK
+bool traceAlphaAccepts(uint triangleId, vec2 barycentrics) { return barycentrics.x < 0.5; }
+#include "lib/traverse.glsl"
+
+layout(push_constant, scalar) uniform Push { TracePush pc; };
+
+void main() {
+    uint i = linearInvocationIndex();
+    TraceCounters c = traceCountersZero();
+    if (i < pc.rayCount) {
+        bool truncated;
+        UintArray(pc.hits).v[i] = traceAnyHit(RayArray(pc.rays).v[i], pc.rootIndex, c, truncated);
+        if (truncated && pc.truncated != 0) atomicAdd(UintArray(pc.truncated).v[0], 1u);
+    }
+}
