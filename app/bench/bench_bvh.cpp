@@ -314,8 +314,12 @@ private:
                                              {BuilderKind::Karras, 30, CentroidKind::Barycenter},
                                              {BuilderKind::SplitList, 30},
                                              {BuilderKind::SplitList, 63}};
+        // RENDERTOOL_BENCH_BVH_CONFIGS=karras30,split30 limits the GPU builds to those configurations.
+        const char* only = std::getenv("RENDERTOOL_BENCH_BVH_CONFIGS");
         for (const BuildOptions& o : configs) {
             std::string name = configName(o) + "/" + s.name;
+            if (only && ("," + std::string(only) + ",").find("," + configName(o) + ",") == std::string::npos)
+                continue;
             if (options_.quick && o.builder == BuilderKind::SplitList && o.mortonBits == 63) continue;
             GpuResult g;
             try {

@@ -11,7 +11,7 @@ namespace rt {
 
 enum class BuilderKind {
     SplitList,  // the seed's split-list construction: markers, compaction, stable sort by level
-    Karras,     // Karras 2012: one thread per inner node
+    Karras,     // Karras 2012's radix tree, built bottom-up as Apetrei 2014 (one thread per leaf)
 };
 
 enum class CentroidKind {

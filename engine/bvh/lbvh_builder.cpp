@@ -10,10 +10,11 @@
 #include "engine/bvh/gpu_scene_geometry.h"
 #include "engine/bvh/split_list_hierarchy.h"
 #include "engine/passes/bounds_pass.h"
-#include "engine/passes/karras_hierarchy_pass.h"
+#include "engine/passes/lbvh_bottom_up_pass.h"
 #include "engine/passes/lbvh_boxes_pass.h"
 #include "engine/passes/lbvh_collapse_pass.h"
 #include "engine/passes/lbvh_layout_pass.h"
+#include "engine/passes/lbvh_root_pass.h"
 #include "engine/passes/morton_codes_pass.h"
 #include "engine/prims/prefix_scan.h"
 #include "engine/prims/radix_sort.h"
@@ -24,9 +25,15 @@
 namespace rt {
 
 struct LbvhBuilder::Impl {
-    Impl(const Context& c, const BuildOptions& o)
-        : ctx(c), bounds(c), morton(c, o.mortonBits), karras(c, o.mortonBits), boxes(c), layout(c), sort(c) {
-        if (o.builder == BuilderKind::SplitList) splitList.emplace(c, o.mortonBits);
+    Impl(const Context& c, const BuildOptions& o) : ctx(c), bounds(c), morton(c, o.mortonBits), sort(c) {
+        if (o.builder == BuilderKind::SplitList) {
+            splitList.emplace(c, o.mortonBits);
+            layout.emplace(c);
+            boxes.emplace(c);
+        } else {
+            root.emplace(c, o.mortonBits);
+            bottomUp.emplace(c, o.mortonBits, /* collapse = */ o.maxLeafSize > 1);
+        }
         if (o.maxLeafSize > 1) {
             scan.emplace(c);
             collapse.emplace(c);
@@ -36,11 +43,14 @@ struct LbvhBuilder::Impl {
     const Context& ctx;
     BoundsPass bounds;
     MortonCodesPass morton;
-    KarrasHierarchyPass karras;
-    LbvhBoxesPass boxes;
-    LbvhLayoutPass layout;
     RadixSort sort;
+    // --bvh karras: Apetrei's bottom-up pass builds hierarchy, layout and boxes at once.
+    std::optional<LbvhRootPass> root;
+    std::optional<LbvhBottomUpPass> bottomUp;
+    // --bvh split-list: its hierarchy, then the renumbering and the boxes as separate passes.
     std::optional<SplitListHierarchy> splitList;
+    std::optional<LbvhLayoutPass> layout;
+    std::optional<LbvhBoxesPass> boxes;
     std::optional<PrefixScan> scan;  // --max-leaf-size > 1 only
     std::optional<LbvhCollapsePass> collapse;
 
@@ -49,15 +59,16 @@ struct LbvhBuilder::Impl {
     uint32_t triangleCount = 0;  // of the last recorded build
     Buffer header, primBoxes, centroids;
     Buffer keys, primIds, keysAlt, primIdsAlt, sortScratch;
-    Buffer buildNodes, leafParents, visitCounts;
+    Buffer buildNodes, leafParents, visitCounts, siblingBounds;
     Buffer nodes, parents;
     // --max-leaf-size > 1: the full tree that bvh/collapse reduces into nodes/parents.
     Buffer treeNodes, treeParents, ranges, keep, newIds, scanScratch;
 
     std::vector<Buffer*> all() {
-        return {&header,      &primBoxes,  &centroids,   &keys,        &primIds,    &keysAlt, &primIdsAlt,
-                &sortScratch, &buildNodes, &leafParents, &visitCounts, &nodes,      &parents, &treeNodes,
-                &treeParents, &ranges,     &keep,        &newIds,      &scanScratch};
+        return {&header,      &primBoxes,     &centroids,   &keys,       &primIds,
+                &keysAlt,     &primIdsAlt,    &sortScratch, &buildNodes, &leafParents,
+                &visitCounts, &siblingBounds, &nodes,       &parents,    &treeNodes,
+                &treeParents, &ranges,        &keep,        &newIds,     &scanScratch};
     }
 };
 
@@ -78,7 +89,11 @@ void LbvhBuilder::reserve(uint32_t triangleCount) {
     const uint64_t inner = std::max<uint64_t>(n - 1, 1);
     const uint64_t keyBytes = options_.mortonBits == 30 ? 4 : 8;
     const uint64_t deviceBytes = m.ctx.info().deviceLocalBytes();
-    uint64_t need = 48 + n * (32 + 16 + 2 * keyBytes + 8 + 4) + inner * (24 + 4 + 64 + 4) +
+    const bool split = options_.builder == BuilderKind::SplitList;
+    // Per triangle: box, centroid, keys and ids twice, (split list) leaf parents; per inner node: (split
+    // list) build node or (karras) sibling bounds, visit word, node, parent.
+    uint64_t need = 48 + n * (32 + 16 + 2 * keyBytes + 8 + (split ? 4 : 0)) +
+                    inner * ((split ? 24 : 16) + 4 + 64 + 4) +
                     (options_.maxLeafSize > 1 ? inner * (64 + 4 + 8 + 4 + 4) : 0) +
                     m.sort.scratchBytes(static_cast<uint32_t>(n));
     if (m.splitList) need += m.splitList->requiredBytes(static_cast<uint32_t>(n), m.sort);
@@ -100,8 +115,12 @@ void LbvhBuilder::reserve(uint32_t triangleCount) {
     m.primIdsAlt = Buffer(ctx, n * 4, local, "bvh/prim-ids-alt");
     m.sortScratch = Buffer(ctx, std::max<uint64_t>(m.sort.scratchBytes(static_cast<uint32_t>(n)), 16), local,
                            "bvh/sort-scratch");
-    m.buildNodes = Buffer(ctx, inner * sizeof(gpu::BvhBuildNode), local, "bvh/build-nodes");
-    m.leafParents = Buffer(ctx, n * 4, local, "bvh/leaf-parents");
+    if (split) {
+        m.buildNodes = Buffer(ctx, inner * sizeof(gpu::BvhBuildNode), local, "bvh/build-nodes");
+        m.leafParents = Buffer(ctx, n * 4, local, "bvh/leaf-parents");
+    } else {
+        m.siblingBounds = Buffer(ctx, inner * 16, local, "bvh/sibling-bounds");
+    }
     m.visitCounts = Buffer(ctx, inner * 4, local, "bvh/visit-counts");
     m.nodes = Buffer(ctx, inner * sizeof(gpu::BvhNode), local, "bvh/nodes");
     m.parents = Buffer(ctx, inner * 4, local, "bvh/parents");
@@ -174,43 +193,66 @@ void LbvhBuilder::recordFromSortedCodes(CommandRecorder& rec, uint32_t triangleC
 void LbvhBuilder::recordTree(CommandRecorder& rec, uint32_t n) {
     Impl& m = *impl_;
     const bool collapse = options_.maxLeafSize > 1 && n >= 2;
-    // With --max-leaf-size > 1, layout and boxes fill the full tree and bvh/collapse writes the result.
+    // With --max-leaf-size > 1, the tree is built into treeNodes/treeParents and bvh/collapse writes the
+    // result.
     const Buffer& treeNodes = collapse ? m.treeNodes : m.nodes;
     const Buffer& treeParents = collapse ? m.treeParents : m.parents;
-    {
-        auto scope = rec.scope("hierarchy");
-        if (n >= 2) {
-            if (m.splitList) {
-                m.splitList->record(rec, m.sort, m.keys.address(), n, m.buildNodes.address(),
-                                    m.header.address());
-            } else {
-                m.karras.record(rec, gpu::BvhKarrasPush{m.keys.address(), m.buildNodes.address(),
-                                                        m.header.address(), n, 0});
+    // The node count when nothing is collapsed (bvh/collapse's scan overwrites it otherwise).
+    auto fillNodeCount = [&] {
+        rec.fill(m.header, std::max(n, 2u) - 1, offsetof(gpu::BvhBuildHeader, nodeCount), 4);
+    };
+    if (m.bottomUp) {
+        // Karras's radix tree by Apetrei's bottom-up pass: hierarchy, layout ids, parents and boxes in one
+        // dispatch, all timed as bvh/hierarchy; bvh/layout and bvh/boxes stay (empty) so that every build
+        // reports the same six stages.
+        {
+            auto scope = rec.scope("hierarchy");
+            if (n >= 2) rec.fill(m.visitCounts, 0u, 0, uint64_t(n - 1) * 4);
+            fillNodeCount();
+            m.root->record(rec, gpu::BvhRootPush{m.keys.address(), m.primBoxes.address(), m.nodes.address(),
+                                                 treeParents.address(), m.header.address(), n, 0});
+            rec.barrier();
+            if (n >= 2) {
+                m.bottomUp->record(
+                    rec, gpu::BvhBottomUpPush{m.keys.address(), m.primBoxes.address(), m.primIds.address(),
+                                              treeNodes.address(), treeParents.address(),
+                                              m.visitCounts.address(), m.siblingBounds.address(),
+                                              m.header.address(), collapse ? m.ranges.address() : 0,
+                                              collapse ? m.keep.address() : 0, n, options_.maxLeafSize});
                 rec.barrier();
             }
         }
-    }
-    {
-        // Both builders converge here: the traversal layout's node ids and parent links.
-        auto scope = rec.scope("layout");
-        m.layout.record(
-            rec, gpu::BvhLayoutPush{m.buildNodes.address(), m.header.address(), m.primBoxes.address(),
-                                    m.nodes.address(), treeParents.address(), m.leafParents.address(),
-                                    collapse ? m.ranges.address() : 0, collapse ? m.keep.address() : 0, n,
-                                    collapse ? options_.maxLeafSize : 1});
-        if (n >= 2) rec.fill(m.visitCounts, 0u, 0, uint64_t(n - 1) * 4);
-        // The node count when nothing is collapsed (bvh/collapse's scan overwrites it otherwise).
-        rec.fill(m.header, std::max(n, 2u) - 1, offsetof(gpu::BvhBuildHeader, nodeCount), 4);
-        rec.barrier();
-    }
-    {
-        auto scope = rec.scope("boxes");
-        if (n >= 2) {
-            m.boxes.record(
-                rec, gpu::BvhBoxesPush{m.primBoxes.address(), m.primIds.address(), treeParents.address(),
-                                       m.leafParents.address(), treeNodes.address(), m.visitCounts.address(),
-                                       m.header.address(), n, 0});
+        { auto scope = rec.scope("layout"); }
+        { auto scope = rec.scope("boxes"); }
+    } else {
+        {
+            auto scope = rec.scope("hierarchy");
+            if (n >= 2) {
+                m.splitList->record(rec, m.sort, m.keys.address(), n, m.buildNodes.address(),
+                                    m.header.address());
+            }
+        }
+        {
+            // The traversal layout's node ids and parent links.
+            auto scope = rec.scope("layout");
+            m.layout->record(
+                rec, gpu::BvhLayoutPush{m.buildNodes.address(), m.header.address(), m.primBoxes.address(),
+                                        m.nodes.address(), treeParents.address(), m.leafParents.address(),
+                                        collapse ? m.ranges.address() : 0, collapse ? m.keep.address() : 0, n,
+                                        collapse ? options_.maxLeafSize : 1});
+            if (n >= 2) rec.fill(m.visitCounts, 0u, 0, uint64_t(n - 1) * 4);
+            fillNodeCount();
             rec.barrier();
+        }
+        {
+            auto scope = rec.scope("boxes");
+            if (n >= 2) {
+                m.boxes->record(
+                    rec, gpu::BvhBoxesPush{m.primBoxes.address(), m.primIds.address(), treeParents.address(),
+                                           m.leafParents.address(), treeNodes.address(),
+                                           m.visitCounts.address(), m.header.address(), n, 0});
+                rec.barrier();
+            }
         }
     }
     if (collapse) {

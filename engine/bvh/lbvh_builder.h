@@ -3,7 +3,9 @@
 // box (bvh/bounds), Morton codes (bvh/morton), the radix sort of (code, triangle id) (bvh/sort), the
 // hierarchy by the seed's split list or by Karras 2012 (bvh/hierarchy), its renumbering into the
 // traversal layout of shaders/shared/bvh_node.h (bvh/layout) and that layout's boxes, bottom-up
-// (bvh/boxes); with --max-leaf-size > 1, subtrees that small become leaves (bvh/collapse). record() only
+// (bvh/boxes); with --max-leaf-size > 1, subtrees that small become leaves (bvh/collapse). Karras's tree
+// is built by Apetrei 2014's bottom-up pass, which writes layout and boxes too: all in bvh/hierarchy,
+// with bvh/layout and bvh/boxes left empty. record() only
 // records: the whole build is part of the caller's single submit, and the CPU reads nothing back in between.
 // LbvhBuilder owns every buffer of the build, the result's included; a later record() overwrites it.
 #include <vulkan/vulkan.h>

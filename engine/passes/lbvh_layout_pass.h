@@ -1,5 +1,5 @@
 #pragma once
-// bvh/layout: renumbers either builder's intermediate tree into the traversal layout of
+// bvh/layout (split list): renumbers the split list's intermediate tree into the traversal layout of
 // shaders/shared/bvh_node.h, writing the parent links bvh/boxes walks (shaders/bvh/lbvh_layout.comp).
 #include <cstdint>
 

@@ -1,6 +1,6 @@
 #version 460
-// bvh/layout: both hierarchy builders converge here. Renumbers the intermediate tree (builder-specific node
-// ids, shared/bvh_build.h) into the traversal layout of shared/bvh_node.h, whose node id is the split
+// bvh/layout (--bvh split-list; Karras builds write the layout in lbvh_bottom_up.comp). Renumbers the
+// intermediate tree (builder-specific node ids, shared/bvh_build.h) into the traversal layout of shared/bvh_node.h, whose node id is the split
 // position with the root's swapped with 0, so that bvh/boxes can fill the final nodes bottom-up:
 // parents[c] and leafParents[k] get the bvh_node.h id of the parent, with kBvhParentRightBit when the
 // child is the right one. A child is on the right exactly when its split (or position) lies past its

@@ -15,10 +15,14 @@ layout(push_constant, scalar) uniform Push { BvhMortonPush pc; };
 void main() {
     uint i = linearInvocationIndex();
     if (i >= pc.primCount) return;
-    BvhBuildHeaderRef header = BvhBuildHeaderRef(pc.header);
-    vec3 lo = vec3FromOrderedKey(header.h.sceneMinKey.xyz);
-    vec3 hi = vec3FromOrderedKey(header.h.sceneMaxKey.xyz);
-    vec3 c = Vec4Array(pc.centroids).v[i].xyz;
+    // 64-bit loads: llvmpipe loops over the lanes once per component of a global load (see bounds.comp).
+    Uint64Array header = Uint64Array(pc.header);  // sceneMinKey at byte 0, sceneMaxKey at 16
+    uvec4 minKey = uvec4(unpackUint2x32(header.v[0]), unpackUint2x32(header.v[1]));
+    uvec4 maxKey = uvec4(unpackUint2x32(header.v[2]), unpackUint2x32(header.v[3]));
+    vec3 lo = vec3FromOrderedKey(minKey.xyz);
+    vec3 hi = vec3FromOrderedKey(maxKey.xyz);
+    uvec2 xy = unpackUint2x32(Uint64Array(pc.centroids).v[2u * i]);
+    vec3 c = vec3(uintBitsToFloat(xy), FloatArray(pc.centroids).v[4u * i + 2u]);
     uint64_t code = mortonEncode(mortonLattice(c, lo, hi));
     if (kMortonBits == 30u) {
         UintArray(pc.keys).v[i] = uint(code);

@@ -19,6 +19,9 @@ RT_GPU_CONST kBvhCentroidBBox = 1u;
 RT_GPU_CONST kBvhSpecMortonBits = 2u;
 // Specialization constant id 2 of bvh/lbvh_boxes: 1 = memory barriers in divergent code (all but llvmpipe).
 RT_GPU_CONST kBvhSpecDivergentBarriers = 2u;
+// bvh/lbvh_bottom_up: id 2 is the Morton width, 3 the divergent barriers, 4 = 1 with --max-leaf-size > 1.
+RT_GPU_CONST kBvhSpecBottomUpBarriers = 3u;
+RT_GPU_CONST kBvhSpecBottomUpCollapse = 4u;
 
 // A triangle's box (w unused, 0).
 struct BvhBox {
@@ -27,8 +30,8 @@ struct BvhBox {
 };
 
 // One inner node of the binary radix tree, indexed by a builder-specific id in [0, n - 2]:
-// Karras 2012 uses the index of one end of the node's range (root = 0); the split list uses the split
-// position (root = wherever it falls). bvh/layout maps both to the split-position order of bvh_node.h.
+// the split list's builder uses the split position (root = wherever it falls); bvh/layout maps it to the
+// split-position order of bvh_node.h. (Karras builds are written in that order directly, lbvh_bottom_up.comp.)
 struct BvhBuildNode {
     uint left;    // child reference (see kBvhLeafFlag)
     uint right;
@@ -63,14 +66,6 @@ struct BvhMortonPush {
     RtDeviceAddress header;     // reads the scene box
     RtDeviceAddress keys;       // out: uint or uint64 Morton code per triangle
     RtDeviceAddress primIds;    // out: identity, the sort's values
-    uint primCount;
-    uint pad0;
-};
-
-struct BvhKarrasPush {
-    RtDeviceAddress keys;        // sorted Morton codes
-    RtDeviceAddress buildNodes;  // out: n - 1 BvhBuildNode
-    RtDeviceAddress header;      // out: rootNode, rootSplit
     uint primCount;
     uint pad0;
 };
@@ -134,6 +129,35 @@ struct BvhBoxesPush {
     uint pad0;
 };
 
+// bvh/hierarchy (--bvh karras), first of two passes: the root's split position (so that every node's
+// bvh_node.h id is known before any node exists) and the whole tree of 0 or 1 triangles. One thread.
+struct BvhRootPush {
+    RtDeviceAddress keys;       // sorted Morton codes
+    RtDeviceAddress primBoxes;  // for the tree of one triangle
+    RtDeviceAddress nodes;      // out (n < 2 only): nodes[0]
+    RtDeviceAddress parents;    // out: parents[0] = kBvhInvalidIndex (the root's)
+    RtDeviceAddress header;     // out: rootNode = 0, rootSplit
+    uint primCount;
+    uint pad0;
+};
+
+// bvh/hierarchy (--bvh karras), second pass: Apetrei 2014's bottom-up construction of the same radix tree,
+// straight into the traversal layout, with its boxes, parents and height.
+struct BvhBottomUpPush {
+    RtDeviceAddress keys;           // sorted Morton codes
+    RtDeviceAddress primBoxes;      // BvhBox per triangle (original order)
+    RtDeviceAddress primIds;        // sorted position -> triangle id
+    RtDeviceAddress nodes;          // out: every child slot of the n - 1 BvhNode
+    RtDeviceAddress parents;        // out: n - 1 uint, parent | kBvhParentRightBit (the root's by BvhRootPush)
+    RtDeviceAddress visitCounts;    // n - 1 uint, zeroed before the pass
+    RtDeviceAddress siblingBounds;  // 2 (n - 1) uvec2 scratch, per child: its far range end, delta there + 1
+    RtDeviceAddress header;         // reads rootSplit, writes treeHeight
+    RtDeviceAddress ranges;         // out with --max-leaf-size > 1: uvec2 (first, last) per node
+    RtDeviceAddress keep;           // out with --max-leaf-size > 1: 1 = stays a node
+    uint primCount;
+    uint maxLeafSize;
+};
+
 // bvh/collapse (--max-leaf-size > 1): subtrees of at most maxLeafSize triangles become leaves.
 struct BvhCollapsePush {
     RtDeviceAddress nodes;      // the full tree, filled by bvh/boxes
@@ -155,7 +179,6 @@ static_assert(sizeof(rt::gpu::BvhBuildNode) == 24);
 static_assert(sizeof(rt::gpu::BvhBuildHeader) == 48);
 static_assert(sizeof(rt::gpu::BvhBoundsPush) == 48);
 static_assert(sizeof(rt::gpu::BvhMortonPush) == 40);
-static_assert(sizeof(rt::gpu::BvhKarrasPush) == 32);
 static_assert(sizeof(rt::gpu::BvhSplitMarkersPush) == 24);
 static_assert(sizeof(rt::gpu::BvhSplitArgsPush) == 32);
 static_assert(sizeof(rt::gpu::BvhSplitUnpackPush) == 32);
@@ -163,6 +186,8 @@ static_assert(sizeof(rt::gpu::BvhSplitNodesPush) == 56);
 static_assert(sizeof(rt::gpu::BvhBoxesPush) == 64);
 static_assert(sizeof(rt::gpu::BvhLayoutPush) == 72);
 static_assert(sizeof(rt::gpu::BvhCollapsePush) == 64);
+static_assert(sizeof(rt::gpu::BvhRootPush) == 48);
+static_assert(sizeof(rt::gpu::BvhBottomUpPush) == 88);
 #else
 layout(buffer_reference, scalar, buffer_reference_align = 16) buffer BvhBoxArray { BvhBox v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer BvhBuildNodeArray { BvhBuildNode v[]; };

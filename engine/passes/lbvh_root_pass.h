@@ -1,0 +1,25 @@
+#pragma once
+// bvh/hierarchy (--bvh karras), first pass: the root's split position, and the trees of 0 or 1 triangles
+// whole (shaders/bvh/lbvh_root.comp).
+#include <cstdint>
+
+#include "engine/vk/pipeline.h"
+#include "shaders/shared/bvh_build.h"
+
+namespace rt {
+
+class CommandRecorder;
+class Context;
+
+class LbvhRootPass {
+public:
+    LbvhRootPass(const Context& ctx, uint32_t mortonBits);
+    // Binds, pushes and dispatches one invocation; the caller owns the buffers, the barriers and the
+    // timing scope.
+    void record(CommandRecorder& rec, const gpu::BvhRootPush& push) const;
+
+private:
+    ComputePipeline pipeline_;
+};
+
+}  // namespace rt

@@ -1,0 +1,126 @@
+#version 460
+// bvh/hierarchy (--bvh karras), pass 2 of 2: Apetrei 2014, "Fast and Simple Agglomerative LBVH
+// Construction": the binary radix tree of Karras 2012 over the sorted, index-augmented codes, built
+// bottom-up in one pass straight into the traversal layout of shared/bvh_node.h, with its boxes, parent
+// links and height (what the split list needs bvh/layout and bvh/boxes for).
+// One thread per leaf k walks towards the root. A node covering sorted positions [l, r] is the left child of
+// the node that splits at r when delta(r, r + 1) > delta(l - 1, l), else the right child of the node that
+// splits at l - 1 (delta = common prefix of the augmented keys, lib/morton.glsl; -1 past either end; the
+// two are never equal). Node ids are split positions, so the parent's id is known at once. The thread
+// writes its child slot in the parent, and the far end of its range with the delta there into its side's
+// siblingBounds word of the parent, then exchanges the parent's visit word: the first child to arrive stops, the second
+// reads the sibling's slot and bound, so it knows the parent's box and range, and goes on. No thread waits
+// for another (work-groups make no forward-progress promise). The visit word carries the first child's
+// height + 1 (leaves 0), so the root's height, the traversal stack bound, comes for free.
+// Loads and stores go through 64-bit words where two 32-bit fields sit side by side: llvmpipe executes
+// every component of a global access as its own loop over the lanes, so this halves those loops.
+// Contract: reads keys[n] (sorted), primBoxes, primIds, header.rootSplit (lbvh_root.comp); visitCounts[n - 1]
+// zeroed by the caller; writes every child slot of nodes[n - 1], parents[1 .. n - 2] (bvh_node.h ids; the
+// root's is lbvh_root's), siblingBounds as scratch, header.treeHeight, and with spec constant 4 keep[n - 1]
+// and ranges[n - 1] for bvh/collapse. Runs only for n >= 2.
+#extension GL_GOOGLE_include_directive : require
+#include "shared/bvh_build.h"
+#include "shared/bvh_node.h"
+#include "lib/common.glsl"
+#include "lib/morton.glsl"
+
+layout(push_constant, scalar) uniform Push { BvhBottomUpPush pc; };
+
+// Specialization constant 3: memoryBarrierBuffer() inside the divergent loop orders each slot and bound
+// write before the visit word that publishes it, as GPUs with incoherent caches need. llvmpipe gets false:
+// it lowers any memory barrier to a work-group control barrier, which in divergent control flow silently
+// drops the lanes that reach it (issue 5, see lbvh_boxes.comp), and it needs none: its atomics are
+// sequentially consistent on the host CPU, whose stores are not reordered with them.
+layout(constant_id = 3) const bool kDivergentBarriers = true;
+// Specialization constant 4: --max-leaf-size > 1, also write keep[] and ranges[] for bvh/collapse.
+layout(constant_id = 4) const bool kCollapse = false;
+
+// At most kMortonBits + 32 inner nodes on any root-to-leaf path (the common prefix of the augmented keys
+// grows by at least 1 per level); 128 bounds the loop without depending on it.
+const uint kMaxSteps = 128u;
+
+// The nodes as 64-bit words: child slot (node, side) is words 8 node + 4 side + (0: min.xy, 1: min.z and
+// index, 2: max.xy, 3: max.z and count); Words32 views the same memory as 32-bit words.
+layout(buffer_reference, std430, buffer_reference_align = 8) coherent buffer Words64 { uint64_t v[]; };
+layout(buffer_reference, std430, buffer_reference_align = 4) coherent buffer Words32 { uint v[]; };
+
+uint64_t pack2(float a, float b) { return packUint2x32(uvec2(floatBitsToUint(a), floatBitsToUint(b))); }
+uint64_t pack2(float a, uint b) { return packUint2x32(uvec2(floatBitsToUint(a), b)); }
+
+// A box stored as (lo.xy, lo.z + w, hi.xy, hi.z + w) at 64-bit word w0: BvhBox and child slots alike.
+void loadBox(uint64_t base, uint w0, out vec3 lo, out vec3 hi) {
+    Words64 w64 = Words64(base);
+    Words32 w32 = Words32(base);
+    uvec2 a = unpackUint2x32(w64.v[w0]);
+    uvec2 b = unpackUint2x32(w64.v[w0 + 2u]);
+    lo = vec3(uintBitsToFloat(a), uintBitsToFloat(w32.v[2u * w0 + 2u]));
+    hi = vec3(uintBitsToFloat(b), uintBitsToFloat(w32.v[2u * w0 + 6u]));
+}
+
+int delta(uint64_t ci, uint64_t cj, uint i, uint j) { return mortonCommonPrefix(ci, cj, i, j); }
+
+void main() {
+    uint k = linearInvocationIndex();
+    uint n = pc.primCount;
+    if (k >= n || n < 2u) return;
+    uint rootSplit = BvhBuildHeaderRef(pc.header).h.rootSplit;
+    Words64 slots = Words64(pc.nodes);
+    Words64 bounds = Words64(pc.siblingBounds);
+    UintArray visits = UintArray(pc.visitCounts);
+    Words32 parents = Words32(pc.parents);
+
+    // The leaf: its box and the deltas just outside its range [k, k].
+    uint64_t code = mortonLoadKey(pc.keys, k);
+    uint64_t codeLeft = mortonLoadKey(pc.keys, max(k, 1u) - 1u);
+    uint64_t codeRight = mortonLoadKey(pc.keys, min(k + 1u, n - 1u));
+    int deltaLeft = k > 0u ? delta(codeLeft, code, k - 1u, k) : -1;
+    int deltaRight = k + 1u < n ? delta(code, codeRight, k, k + 1u) : -1;
+    vec3 lo, hi;
+    loadBox(pc.primBoxes, 4u * UintArray(pc.primIds).v[k], lo, hi);
+    uint l = k, r = k;
+    uint ref = k;     // the slot's index field: sorted position of a leaf, node id of an inner node
+    uint count = 1u;  // the slot's count field: 1 for a leaf, 0 for an inner node
+    uint height = 0u;
+    bool root = false;
+    for (uint step = 0u; step < kMaxSteps; ++step) {
+        bool left = deltaRight > deltaLeft;  // the parent splits at r (we are its left child) or at l - 1
+        uint node = bvhCanonicalId(left ? r : l - 1u, rootSplit);
+        uint w = 8u * node + (left ? 0u : 4u);
+        slots.v[w] = pack2(lo.x, lo.y);
+        slots.v[w + 1u] = pack2(lo.z, ref);
+        slots.v[w + 2u] = pack2(hi.x, hi.y);
+        slots.v[w + 3u] = pack2(hi.z, count);
+        if (count == 0u) parents.v[ref] = node | (left ? 0u : kBvhParentRightBit);
+        uint farDelta = uint((left ? deltaLeft : deltaRight) + 1);  // + 1: -1 past either end
+        bounds.v[2u * node + (left ? 0u : 1u)] = packUint2x32(uvec2(left ? l : r, farDelta));
+        if (kDivergentBarriers) memoryBarrierBuffer();  // release the slot and bound just written
+        uint sibling = atomicExchange(visits.v[node], height + 1u);
+        if (sibling == 0u) break;  // the other child finishes this node
+        if (kDivergentBarriers) memoryBarrierBuffer();  // acquire the sibling's
+        uvec2 far = unpackUint2x32(bounds.v[2u * node + (left ? 1u : 0u)]);
+        vec3 siblingLo, siblingHi;
+        loadBox(pc.nodes, w ^ 4u, siblingLo, siblingHi);
+        lo = min(lo, siblingLo);
+        hi = max(hi, siblingHi);
+        if (left) {
+            r = far.x;
+            deltaRight = int(far.y) - 1;
+        } else {
+            l = far.x;
+            deltaLeft = int(far.y) - 1;
+        }
+        height = 1u + max(height, sibling - 1u);
+        ref = node;
+        count = 0u;
+        if (kCollapse) {
+            // The root always stays a node: the layout has no leaf roots.
+            UintArray(pc.keep).v[node] = node == 0u || r - l + 1u > pc.maxLeafSize ? 1u : 0u;
+            Words64(pc.ranges).v[node] = packUint2x32(uvec2(l, r));
+        }
+        if (node == 0u) {
+            root = true;
+            break;
+        }
+    }
+    if (root) BvhBuildHeaderRef(pc.header).h.treeHeight = height;
+}
