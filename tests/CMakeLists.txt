@@ -28,7 +28,7 @@ gtest_discover_tests(rt_gpu_tests PROPERTIES LABELS gpu DISCOVERY_TIMEOUT 60)
 file(GLOB RT_IMAGE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/image/*.cpp)
 if(RT_IMAGE_TESTS)
     add_executable(rt_image_tests ${RT_IMAGE_TESTS})
-    target_link_libraries(rt_image_tests PRIVATE rt_engine rt_test_support GTest::gtest rt_warnings)
+    target_link_libraries(rt_image_tests PRIVATE rt_engine rt_test_support GTest::gtest_main rt_warnings)
     gtest_discover_tests(rt_image_tests PROPERTIES LABELS image DISCOVERY_TIMEOUT 60)
 endif()
 

@@ -21,6 +21,8 @@
 //   if-if                                           7.04            1.12          2.27          2.43
 //   speculative (the default)                       7.25            1.44          2.90          2.90
 //   step-leaves                                     6.91            1.14          2.37          2.28
+// A 4-wide copy of the tree (grandchildren per node, 8 texels, sorted children, block stack) halved the
+// node visits but ran at 0.50-1.02x of this loop (docs/trace.md, "A 4-wide node copy"): not kept.
 // Speculative traversal keeps lanes that already hold leaves stepping through nodes until every lane
 // holds one; the triangle loop then runs with more lanes active (leaf-loop utilization 20% -> 40% on
 // diffuse rays), and on lavapipe a loop iteration costs the same however few lanes are active.
