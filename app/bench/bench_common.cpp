@@ -6,6 +6,8 @@
 #include <stdexcept>
 
 #include "app/cli_options.h"
+#include "engine/stats/stage_times.h"
+#include "engine/vk/command_recorder.h"
 #include "engine/vk/context.h"
 
 namespace rt::bench {
@@ -57,21 +59,23 @@ void Reporter::header(const std::string& method) const {
     if (json_) return;  // every JSON line carries device and driver itself
     std::printf("rendertool-bench %s (%s)\n", bench_.c_str(), versionString().c_str());
     std::printf("device: %s\ndriver: %s\n%s\n\n", device_.c_str(), driver_.c_str(), method.c_str());
-    std::printf("%-22s %10s %12s %-10s %-22s %12s %8s\n", "case", "n", "value", "metric", "baseline", "baseline",
-                "ratio");
+    std::printf("%-22s %10s %12s %-10s %-22s %12s %8s\n", "case", "n", "value", "metric", "baseline",
+                "baseline", "ratio");
 }
 
 void Reporter::report(const Figure& f) const {
     bool hasBaseline = !f.baseline.empty() && f.baselineValue > 0;
     double ratio = hasBaseline ? f.value / f.baselineValue : 0;
     if (json_) {
-        std::printf("{\"bench\":\"%s\",\"case\":\"%s\",\"n\":%llu,\"device\":\"%s\",\"driver\":\"%s\",\"metric\":\"%s\","
-                    "\"value\":%.6g",
-                    jsonEscape(bench_).c_str(), jsonEscape(f.caseName).c_str(), static_cast<unsigned long long>(f.n),
-                    jsonEscape(device_).c_str(), jsonEscape(driver_).c_str(), jsonEscape(f.metric).c_str(), f.value);
+        std::printf(
+            "{\"bench\":\"%s\",\"case\":\"%s\",\"n\":%llu,\"device\":\"%s\",\"driver\":\"%s\",\"metric\":\"%"
+            "s\","
+            "\"value\":%.6g",
+            jsonEscape(bench_).c_str(), jsonEscape(f.caseName).c_str(), static_cast<unsigned long long>(f.n),
+            jsonEscape(device_).c_str(), jsonEscape(driver_).c_str(), jsonEscape(f.metric).c_str(), f.value);
         if (hasBaseline)
-            std::printf(",\"baseline\":\"%s\",\"baseline_value\":%.6g,\"ratio\":%.4g", jsonEscape(f.baseline).c_str(),
-                        f.baselineValue, ratio);
+            std::printf(",\"baseline\":\"%s\",\"baseline_value\":%.6g,\"ratio\":%.4g",
+                        jsonEscape(f.baseline).c_str(), f.baselineValue, ratio);
         if (!f.note.empty()) std::printf(",\"note\":\"%s\"", jsonEscape(f.note).c_str());
         std::printf("}\n");
     } else if (hasBaseline) {
@@ -79,10 +83,18 @@ void Reporter::report(const Figure& f) const {
                     static_cast<unsigned long long>(f.n), f.value, f.metric.c_str(), f.baseline.c_str(),
                     f.baselineValue, ratio);
     } else {
-        std::printf("%-22s %10llu %12.4g %-10s\n", f.caseName.c_str(), static_cast<unsigned long long>(f.n), f.value,
-                    f.metric.c_str());
+        std::printf("%-22s %10llu %12.4g %-10s\n", f.caseName.c_str(), static_cast<unsigned long long>(f.n),
+                    f.value, f.metric.c_str());
     }
     std::fflush(stdout);
+}
+
+double submitAndTime(CommandRecorder& rec, const char* scope) {
+    StageTimes times;
+    rec.submitAndWait(&times);
+    const StageStat* stat = times.find(scope);
+    if (!stat) throw std::runtime_error(std::string("no GPU timing for scope '") + scope + "'");
+    return stat->totalMs;
 }
 
 }  // namespace rt::bench

@@ -11,6 +11,7 @@
 #include <vector>
 
 namespace rt {
+class CommandRecorder;
 class Context;
 struct DeviceInfo;
 }  // namespace rt
@@ -18,9 +19,9 @@ struct DeviceInfo;
 namespace rt::bench {
 
 struct BenchOptions {
-    bool quick = false;   // a few sizes, few runs: seconds
-    bool json = false;    // JSON lines instead of a table
-    std::string device;   // as rendertool --device
+    bool quick = false;  // a few sizes, few runs: seconds
+    bool json = false;   // JSON lines instead of a table
+    std::string device;  // as rendertool --device
     bool validation = false;
     uint32_t runs = 0;    // timed runs per figure; 0 = 3 with --quick, else 5
     uint32_t warmup = 1;  // untimed runs first
@@ -39,11 +40,11 @@ int runPrimsBench(const BenchOptions& options);
 struct Figure {
     std::string caseName;  // e.g. "sort32"
     uint64_t n = 0;
-    std::string metric;    // e.g. "Mpairs/s"
+    std::string metric;  // e.g. "Mpairs/s"
     double value = 0;
     std::string baseline;  // empty: no baseline
     double baselineValue = 0;
-    std::string note;      // free text for the table, e.g. "GPU timestamps"
+    std::string note;  // free text for the table, e.g. "GPU timestamps"
 };
 
 class Reporter {
@@ -66,5 +67,7 @@ double median(std::vector<double> values);
 // Wall-clock milliseconds of fn().
 double wallMs(const std::function<void()>& fn);
 std::string jsonEscape(const std::string& s);
+// Submits what `rec` recorded, waits, and returns the GPU milliseconds of timing scope `scope`.
+double submitAndTime(CommandRecorder& rec, const char* scope);
 
 }  // namespace rt::bench

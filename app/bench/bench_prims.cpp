@@ -37,7 +37,9 @@ void cpuRadixSort(std::vector<Key>& keys, std::vector<uint32_t>& values, uint32_
     std::vector<uint32_t> valuesTmp(n);
     const uint32_t passes = (keyBits + 7) / 8;
     std::array<std::array<size_t, 256>, kCpuThreads> offsets{};
-    auto range = [n](uint32_t t) { return std::pair<size_t, size_t>{n * t / kCpuThreads, n * (t + 1) / kCpuThreads}; };
+    auto range = [n](uint32_t t) {
+        return std::pair<size_t, size_t>{n * t / kCpuThreads, n * (t + 1) / kCpuThreads};
+    };
     auto parallel = [](auto&& fn) {
         std::vector<std::thread> threads;
         for (uint32_t t = 1; t < kCpuThreads; ++t) threads.emplace_back(fn, t);
@@ -84,28 +86,30 @@ struct Arrays {
     Buffer pristineKeys, pristineValues, keys, values, keysAlt, valuesAlt, scanOut, scratch;
 };
 
-double submitAndTime(CommandRecorder& rec, const char* scope) {
-    StageTimes times;
-    rec.submitAndWait(&times);
-    const StageStat* stat = times.find(scope);
-    if (!stat) throw std::runtime_error(std::string("no GPU timing for scope '") + scope + "'");
-    return stat->totalMs;
-}
-
 class PrimsBench {
 public:
     PrimsBench(const BenchOptions& options, Context& ctx)
-        : options_(options), ctx_(ctx), profiler_(ctx), rec_(ctx, &profiler_), reporter_("prims", options, ctx),
-          scan_(ctx), sort_(ctx), copy_(ctx) {}
+        : options_(options),
+          ctx_(ctx),
+          profiler_(ctx),
+          rec_(ctx, &profiler_),
+          reporter_("prims", options, ctx),
+          scan_(ctx),
+          sort_(ctx),
+          copy_(ctx) {}
 
     int run() {
-        std::vector<uint32_t> sizes = options_.quick ? std::vector<uint32_t>{1u << 16, 1u << 20, 1u << 22}
-                                                     : std::vector<uint32_t>{1u << 16, 1u << 18, 1u << 20, 1u << 22, 1u << 24};
+        std::vector<uint32_t> sizes =
+            options_.quick ? std::vector<uint32_t>{1u << 16, 1u << 20, 1u << 22}
+                           : std::vector<uint32_t>{1u << 16, 1u << 18, 1u << 20, 1u << 22, 1u << 24};
         reporter_.header(
             "GPU figures: GPU time of the primitive's own timestamp scope, median of " +
             std::to_string(options_.timedRuns()) + " runs after " + std::to_string(options_.warmup) +
-            " warm-up; CPU baselines: wall clock, same data, same run. Sort traffic counts per pass one key read "
-            "(histogram) plus one pair read and write (scatter); the copy shader reads and writes each byte once.");
+            " warm-up; CPU baselines: wall clock, same data, same run (cpu_lsd_radix: " +
+            std::to_string(kCpuThreads) +
+            " threads).\nsortNN_traffic: each 8-bit pass reads and writes every pair once; its ratio to the "
+            "copy "
+            "shader (which reads and writes n pairs' bytes once) is the fraction of the practical ceiling.");
         allocate(sizes.back());
         for (uint32_t n : sizes) {
             double copyGBs = benchCopy(n);
@@ -131,7 +135,8 @@ private:
         a_.valuesAlt = Buffer(ctx_, valueBytes, MemoryUsage::DeviceLocal, "bench/values-alt");
         a_.scanOut = Buffer(ctx_, valueBytes, MemoryUsage::DeviceLocal, "bench/scan-out");
         VkDeviceSize scratch = std::max(sort_.scratchBytes(maxN), scan_.scratchBytes(maxN));
-        a_.scratch = Buffer(ctx_, std::max<VkDeviceSize>(scratch, 16), MemoryUsage::DeviceLocal, "bench/scratch");
+        a_.scratch =
+            Buffer(ctx_, std::max<VkDeviceSize>(scratch, 16), MemoryUsage::DeviceLocal, "bench/scratch");
     }
 
     double gpuMedian(const std::function<void()>& record, const char* scope) {
@@ -153,7 +158,7 @@ private:
         VkDeviceSize bytes = VkDeviceSize(n) * 8;
         double ms = gpuMedian([&] { copy_.record(rec_, a_.pristineKeys, a_.keysAlt, bytes); }, "copy");
         double gbs = 2.0 * double(bytes) / (ms * 1e6);
-        reporter_.report({"copy", n, "GB/s", gbs, "", 0, ""});
+        reporter_.report({"copy", n, "GB/s", gbs, "", 0, "GPU timestamps of the copy scope"});
         return gbs;
     }
 
@@ -164,11 +169,14 @@ private:
         a_.values.upload(input.data(), VkDeviceSize(n) * 4);
         ElementCount count = ElementCount::fromHost(n);
         double ms = gpuMedian(
-            [&] { scan_.record(rec_, a_.values, a_.scanOut, count, ScanMode::Exclusive, a_.scratch); }, "scan");
+            [&] { scan_.record(rec_, a_.values, a_.scanOut, count, ScanMode::Exclusive, a_.scratch); },
+            "scan");
         std::vector<uint32_t> expected(n);
-        double cpuMs = cpuMedian([] {}, [&] { std::exclusive_scan(input.begin(), input.end(), expected.begin(), 0u); });
+        double cpuMs =
+            cpuMedian([] {}, [&] { std::exclusive_scan(input.begin(), input.end(), expected.begin(), 0u); });
         verify(a_.scanOut.download<uint32_t>(n) == expected, "scan", n);
-        reporter_.report({"scan", n, "Gelem/s", n / (ms * 1e6), "std::exclusive_scan", n / (cpuMs * 1e6), ""});
+        reporter_.report({"scan", n, "Gelem/s", n / (ms * 1e6), "std::exclusive_scan", n / (cpuMs * 1e6),
+                          "GPU timestamps of the scan scope (exclusive, uint32); baseline: wall clock"});
     }
 
     template <class Key>
@@ -203,7 +211,10 @@ private:
                 pairs.resize(n);
                 for (uint32_t i = 0; i < n; ++i) pairs[i] = {keys[i], i};
             },
-            [&] { std::stable_sort(pairs.begin(), pairs.end(), [](const auto& a, const auto& b) { return a.key < b.key; }); });
+            [&] {
+                std::stable_sort(pairs.begin(), pairs.end(),
+                                 [](const auto& a, const auto& b) { return a.key < b.key; });
+            });
         bool same = true;
         for (uint32_t i = 0; i < n && same; ++i) same = pairs[i].value == gpuValues[i];
         verify(same, name.c_str(), n);
@@ -219,11 +230,14 @@ private:
         verify(cpuValues == gpuValues, (name + " cpu radix").c_str(), n);
 
         double mpairs = n / (ms * 1e3);
-        reporter_.report({name, n, "Mpairs/s", mpairs, "std::stable_sort", n / (stableMs * 1e3), ""});
-        reporter_.report({name, n, "Mpairs/s", mpairs, "cpu_lsd_radix_2threads", n / (radixMs * 1e3), ""});
-        double bytesPerPass = double(n) * (sizeof(Key) + 2.0 * (sizeof(Key) + 4));
+        const std::string note = "GPU timestamps of the sort scope (" + std::to_string(keyBits) +
+                                 "-bit keys, uint32 values); baseline: wall clock";
+        reporter_.report({name, n, "Mpairs/s", mpairs, "std::stable_sort", n / (stableMs * 1e3), note});
+        reporter_.report({name, n, "Mpairs/s", mpairs, "cpu_lsd_radix_2threads", n / (radixMs * 1e3), note});
+        double bytesPerPass = 2.0 * double(n) * (sizeof(Key) + 4);
         double sortGBs = RadixSort::passCount(keyBits) * bytesPerPass / (ms * 1e6);
-        reporter_.report({name + "_traffic", n, "GB/s", sortGBs, "copy_shader", copyGBs, ""});
+        reporter_.report({name + "_traffic", n, "GB/s", sortGBs, "copy_shader", copyGBs,
+                          "pairs read and written once per pass, over the sort scope's GPU time"});
     }
 
     void verify(bool ok, const char* what, uint32_t n) {

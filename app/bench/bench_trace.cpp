@@ -228,14 +228,6 @@ struct RaySet {
     bool shadow = false;
 };
 
-double submitAndTime(CommandRecorder& rec, const char* scope) {
-    StageTimes times;
-    rec.submitAndWait(&times);
-    const StageStat* stat = times.find(scope);
-    if (!stat) throw std::runtime_error(std::string("no GPU timing for scope '") + scope + "'");
-    return stat->totalMs;
-}
-
 class TraceBench {
 public:
     TraceBench(const BenchOptions& options, Context& ctx)

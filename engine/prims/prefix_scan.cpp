@@ -1,6 +1,7 @@
 #include "engine/prims/prefix_scan.h"
 
 #include <stdexcept>
+#include <string>
 
 #include "engine/vk/command_recorder.h"
 #include "engine/vk/context.h"
@@ -19,19 +20,38 @@ gpu::ScanPush basePush(const ElementCount& count) {
 
 }  // namespace
 
-PrefixScan::PrefixScan(const Context& ctx) : shape_(prims_detail::scanShape(ctx)) {
+PrefixScan::PrefixScan(const Context& ctx, const PrefixScanOptions& options)
+    : shape_(prims_detail::scanShape(ctx)) {
     prims_detail::requirePinnedSubgroupSize(ctx, "PrefixScan");
-    std::vector<uint32_t> spec = {shape_.itemsPerThread};
-    reduce_ = ComputePipeline(ctx, PipelineDesc{"prims/scan_reduce", shape_.workgroupSize, sizeof(gpu::ScanPush), spec});
-    downsweep_ =
-        ComputePipeline(ctx, PipelineDesc{"prims/scan_downsweep", shape_.workgroupSize, sizeof(gpu::ScanPush), spec});
+    if (options.workgroupSize != 0) {
+        if (options.workgroupSize % ctx.subgroupSize() != 0)
+            throw std::logic_error("PrefixScan: workgroup size " + std::to_string(options.workgroupSize) +
+                                   " is not a multiple of the subgroup size " +
+                                   std::to_string(ctx.subgroupSize()));
+        shape_.workgroupSize = options.workgroupSize;
+    }
+    if (options.itemsPerThread != 0) {
+        // Even, so the uint64-pair kernels never split a pair between invocations.
+        if (options.itemsPerThread % 2 != 0 || options.itemsPerThread > 32)
+            throw std::logic_error("PrefixScan: items per thread must be even and at most 32");
+        shape_.itemsPerThread = options.itemsPerThread;
+    }
+    for (uint32_t pairs = 0; pairs < 2; ++pairs) {
+        std::vector<uint32_t> spec = {shape_.itemsPerThread, pairs};
+        reduce_[pairs] = ComputePipeline(
+            ctx, PipelineDesc{"prims/scan_reduce", shape_.workgroupSize, sizeof(gpu::ScanPush), spec});
+        downsweep_[pairs] = ComputePipeline(
+            ctx, PipelineDesc{"prims/scan_downsweep", shape_.workgroupSize, sizeof(gpu::ScanPush), spec});
+    }
 }
 
 prims_detail::ScanLevels PrefixScan::levels(uint32_t maxCount) const {
     return prims_detail::planScanLevels(maxCount, shape_.tileSize(), sizeof(uint32_t));
 }
 
-VkDeviceSize PrefixScan::scratchBytes(uint32_t maxCount) const { return levels(maxCount).scratchBytes; }
+VkDeviceSize PrefixScan::scratchBytes(uint32_t maxCount) const {
+    return levels(maxCount).scratchBytes;
+}
 
 void PrefixScan::recordReduceLevel0(CommandRecorder& rec, const prims_detail::ScanLevels& levels,
                                     VkDeviceAddress input, const ElementCount& count, bool normalize,
@@ -41,7 +61,7 @@ void PrefixScan::recordReduceLevel0(CommandRecorder& rec, const prims_detail::Sc
     push.dst = scratch.address + levels.offset[1];
     push.level = 0;
     push.flags = normalize ? gpu::kScanNormalize : 0;
-    rec.bind(reduce_);
+    rec.bind(reduce_[input % 8 == 0 ? 1 : 0]);
     rec.push(push);
     rec.dispatchGroups(levels.groups(0));
     rec.barrier();
@@ -53,7 +73,8 @@ void PrefixScan::recordUpperLevels(CommandRecorder& rec, const prims_detail::Sca
     const uint32_t top = levels.top();
     gpu::ScanPush push = basePush(count);
     auto levelAddress = [&](uint32_t level) { return scratch.address + levels.offset[level]; };
-    if (top >= 2) rec.bind(reduce_);
+    // Scratch levels are 256-byte aligned: always the pair kernels.
+    if (top >= 2) rec.bind(reduce_[1]);
     for (uint32_t level = 1; level < top; ++level) {
         push.src = levelAddress(level);
         push.dst = levelAddress(level + 1);
@@ -63,7 +84,7 @@ void PrefixScan::recordUpperLevels(CommandRecorder& rec, const prims_detail::Sca
         rec.barrier();
     }
     // The upper levels hold tile sums: always an exclusive scan, in place, giving each tile its offset.
-    rec.bind(downsweep_);
+    rec.bind(downsweep_[1]);
     for (uint32_t level = top; level >= 1; --level) {
         push.src = levelAddress(level);
         push.dst = levelAddress(level);
@@ -100,7 +121,8 @@ void PrefixScan::record(CommandRecorder& rec, DeviceSpan input, DeviceSpan outpu
     push.totalAddress = totalAddress;  // only the top level writes it: level 0 is the top when offsets == 0
     push.level = 0;
     push.flags = mode == ScanMode::Inclusive ? gpu::kScanInclusive : 0;
-    rec.bind(downsweep_);
+    bool aligned = input.address % 8 == 0 && output.address % 8 == 0;
+    rec.bind(downsweep_[aligned ? 1 : 0]);
     rec.push(push);
     rec.dispatchGroups(plan.groups(0));
     rec.barrier();

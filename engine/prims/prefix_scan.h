@@ -1,7 +1,7 @@
 #pragma once
 // Exclusive and inclusive prefix sums of uint32 (wrapping) over 0 to 2^31 elements, with the count from the
-// host or from the GPU: a multi-level reduce-then-scan (reduce each 2048-element tile to one sum, scan the
-// sums the same way, add them back), never decoupled look-back, so no work-group waits for another.
+// host or from the GPU: a multi-level reduce-then-scan (reduce each tile of 1024-2048 elements to one sum,
+// scan the sums the same way, add them back), never decoupled look-back, so no work-group waits for another.
 // Barrier contract: see engine/prims/prims_common.h. Timing scope: "scan".
 #include "engine/prims/prims_common.h"
 #include "engine/vk/pipeline.h"
@@ -13,11 +13,18 @@ class Context;
 
 enum class ScanMode { Exclusive, Inclusive };
 
+// Defaults come from the device (prims_detail::scanShape); tests force the other device class's shape.
+struct PrefixScanOptions {
+    uint32_t workgroupSize = 0;   // a multiple of the subgroup size; 0 = auto
+    uint32_t itemsPerThread = 0;  // even, 2..32; 0 = auto
+};
+
 class PrefixScan {
 public:
-    explicit PrefixScan(const Context& ctx);
+    explicit PrefixScan(const Context& ctx, const PrefixScanOptions& options = {});
 
-    // Scratch for up to maxCount elements: about maxCount / 512 bytes, 0 when one tile holds them all.
+    // Scratch for up to maxCount elements: about 4 * maxCount / tileSize() bytes, 0 when one tile holds them
+    // all.
     VkDeviceSize scratchBytes(uint32_t maxCount) const;
 
     // output[i] = input[0] + ... + input[i-1] (Exclusive) or + input[i] (Inclusive) for i < count.
@@ -30,15 +37,19 @@ public:
     // (StreamCompaction): the level plan for a count, and the scan of levels 1..top in scratch after level 0
     // has been reduced into level 1 by recordReduceLevel0. Both end with a barrier.
     prims_detail::ScanLevels levels(uint32_t maxCount) const;
-    void recordReduceLevel0(CommandRecorder& rec, const prims_detail::ScanLevels& levels, VkDeviceAddress input,
-                            const ElementCount& count, bool normalize, const DeviceSpan& scratch) const;
-    void recordUpperLevels(CommandRecorder& rec, const prims_detail::ScanLevels& levels, const ElementCount& count,
-                           const DeviceSpan& scratch, VkDeviceAddress totalAddress) const;
+    uint32_t tileSize() const { return shape_.tileSize(); }
+    void recordReduceLevel0(CommandRecorder& rec, const prims_detail::ScanLevels& levels,
+                            VkDeviceAddress input, const ElementCount& count, bool normalize,
+                            const DeviceSpan& scratch) const;
+    void recordUpperLevels(CommandRecorder& rec, const prims_detail::ScanLevels& levels,
+                           const ElementCount& count, const DeviceSpan& scratch,
+                           VkDeviceAddress totalAddress) const;
 
 private:
     prims_detail::PrimsShape shape_;
-    ComputePipeline reduce_;
-    ComputePipeline downsweep_;
+    // [1]: uint64 pair loads and stores, for 8-byte aligned arrays (half the load instructions); [0]: uint32.
+    ComputePipeline reduce_[2];
+    ComputePipeline downsweep_[2];
 };
 
 }  // namespace rt

@@ -30,8 +30,9 @@ void requireSpan(const DeviceSpan& span, VkDeviceSize bytes, const std::string& 
 
 void requireCount(const ElementCount& count, const std::string& primitive) {
     if (count.capacity() > kMaxPrimElements)
-        throw std::logic_error(primitive + ": " + std::to_string(count.capacity()) + " elements is more than the " +
-                               std::to_string(kMaxPrimElements) + " supported");
+        throw std::logic_error(primitive + ": " + std::to_string(count.capacity()) +
+                               " elements is more than the " + std::to_string(kMaxPrimElements) +
+                               " supported");
     if (count.onDevice() && count.device % 4 != 0)
         throw std::logic_error(primitive + ": the device count address is not 4-byte aligned");
 }
@@ -39,31 +40,39 @@ void requireCount(const ElementCount& count, const std::string& primitive) {
 namespace prims_detail {
 
 PrimsShape scanShape(const Context& ctx) {
-    // 256 invocations x 8 consecutive elements: a 2048-element tile, so 2^26 elements need three levels.
+    // GPUs: 256 invocations x 8 consecutive elements, a 2048-element tile (2^26 elements take three levels).
+    // CPU devices: 64 x 16. lavapipe runs every subgroup through the masked-off "subgroup 0 scans the
+    // subgroup sums" step of lib/scan.glsl and switches coroutines at each barrier, so fewer subgroups per
+    // tile measured 1.3-1.6x faster at 2^22.
     uint32_t subgroup = ctx.subgroupSize();
+    if (ctx.info().type == "CPU") return PrimsShape{std::max(64u, subgroup), 16};
     return PrimsShape{std::max(256u, subgroup), 8};
 }
 
 SortShape sortShape(const Context& ctx) {
-    // 2048 keys per chunk whatever the subgroup size: the digit histogram is then 1/8 of the keys, and the
-    // per-chunk work (256 counters in, 256 offsets out) is about one memory access per 8 keys. Up to 8
-    // chunks per workgroup keep the shared memory at 8 KiB.
+    // GPUs: 2048 keys per chunk, so the digit histogram is 1/8 of the keys and a 2^20-key sort still has
+    // 512 independent subgroups; up to 8 chunks per workgroup keep shared memory at 8 KiB.
+    // CPU devices (lavapipe runs each subgroup as one SIMD loop): 8192 keys per chunk, one per workgroup,
+    // measured 1.2-1.4x faster at 2^22 keys than 2048 x 8 (a smaller histogram to scan, fewer chunk setups).
     SortShape shape;
     shape.subgroupSize = ctx.subgroupSize();
-    shape.rows = std::max(1u, 2048u / shape.subgroupSize);
-    shape.subgroups = std::clamp(256u / shape.subgroupSize, 1u, 8u);
+    bool cpu = ctx.info().type == "CPU";
+    shape.rows = std::max(1u, (cpu ? 8192u : 2048u) / shape.subgroupSize);
+    shape.subgroups = cpu ? 1 : std::clamp(256u / shape.subgroupSize, 1u, 8u);
     shape.matchWithShuffles = shape.subgroupSize <= 16;
     return shape;
 }
 
 void requirePinnedSubgroupSize(const Context& ctx, const std::string& primitive) {
     const DeviceInfo& info = ctx.info();
-    if (info.subgroupSize == 0 || (info.subgroupSize & (info.subgroupSize - 1)) != 0 || info.subgroupSize > 128)
-        throw std::runtime_error(primitive + " needs a power-of-two subgroup size of at most 128; " + info.name +
-                                 " reports " + std::to_string(info.subgroupSize));
+    if (info.subgroupSize == 0 || (info.subgroupSize & (info.subgroupSize - 1)) != 0 ||
+        info.subgroupSize > 128)
+        throw std::runtime_error(primitive + " needs a power-of-two subgroup size of at most 128; " +
+                                 info.name + " reports " + std::to_string(info.subgroupSize));
     if (info.minSubgroupSize != info.maxSubgroupSize && !ctx.canRequireSubgroupSize())
-        throw std::runtime_error(primitive + " needs a fixed subgroup size, but " + info.name + " varies it (" +
-                                 std::to_string(info.minSubgroupSize) + " to " + std::to_string(info.maxSubgroupSize) +
+        throw std::runtime_error(primitive + " needs a fixed subgroup size, but " + info.name +
+                                 " varies it (" + std::to_string(info.minSubgroupSize) + " to " +
+                                 std::to_string(info.maxSubgroupSize) +
                                  ") and lacks subgroupSizeControl with computeFullSubgroups");
 }
 

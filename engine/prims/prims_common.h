@@ -28,7 +28,9 @@ struct ElementCount {
     uint32_t max = 0;
 
     static ElementCount fromHost(uint32_t count) { return {count, 0, count}; }
-    static ElementCount fromDevice(VkDeviceAddress address, uint32_t maxCount) { return {0, address, maxCount}; }
+    static ElementCount fromDevice(VkDeviceAddress address, uint32_t maxCount) {
+        return {0, address, maxCount};
+    }
     bool onDevice() const { return device != 0; }
     // The most elements this count can mean: what scratch and output buffers must hold.
     uint32_t capacity() const { return onDevice() ? max : host; }
@@ -46,7 +48,8 @@ struct DeviceSpan {
     VkDeviceSize sizeBytes = 0;
 
     DeviceSpan() = default;
-    DeviceSpan(VkDeviceAddress address_, VkDeviceSize sizeBytes_) : address(address_), sizeBytes(sizeBytes_) {}
+    DeviceSpan(VkDeviceAddress address_, VkDeviceSize sizeBytes_)
+        : address(address_), sizeBytes(sizeBytes_) {}
     DeviceSpan(const Buffer& buffer);  // NOLINT(google-explicit-constructor): the whole buffer
     DeviceSpan(const Buffer& buffer, VkDeviceSize offset, VkDeviceSize bytes);
 
@@ -94,8 +97,8 @@ void requirePinnedSubgroupSize(const Context& ctx, const std::string& primitive)
 // holds one entry per tile of level l, and the top level fits one tile. Levels 1.. live in scratch.
 struct ScanLevels {
     uint32_t tileSize = 0;
-    std::vector<uint32_t> maxLength;     // [0] = maxCount, [l] = ceil([l-1] / tileSize)
-    std::vector<VkDeviceSize> offset;    // byte offset of level l in scratch (level 0: unused)
+    std::vector<uint32_t> maxLength;   // [0] = maxCount, [l] = ceil([l-1] / tileSize)
+    std::vector<VkDeviceSize> offset;  // byte offset of level l in scratch (level 0: unused)
     VkDeviceSize scratchBytes = 0;
 
     uint32_t top() const { return static_cast<uint32_t>(maxLength.size() - 1); }

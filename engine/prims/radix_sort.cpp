@@ -14,14 +14,31 @@ namespace {
 // Scratch layout: the histogram length for device counts, the digit histograms, then their scan's scratch.
 constexpr VkDeviceSize kHistogramCountBytes = 256;
 
-uint32_t chunksFor(uint32_t count, uint32_t chunkSize) { return count / chunkSize + (count % chunkSize != 0 ? 1 : 0); }
+uint32_t chunksFor(uint32_t count, uint32_t chunkSize) {
+    return count / chunkSize + (count % chunkSize != 0 ? 1 : 0);
+}
 
 }  // namespace
 
-RadixSort::RadixSort(const Context& ctx, RadixRanking ranking) : scan_(ctx), shape_(prims_detail::sortShape(ctx)) {
+RadixSort::RadixSort(const Context& ctx, const RadixSortOptions& options)
+    : scan_(ctx), shape_(prims_detail::sortShape(ctx)) {
     prims_detail::requirePinnedSubgroupSize(ctx, "RadixSort");
-    if (ranking != RadixRanking::Auto) shape_.matchWithShuffles = ranking == RadixRanking::Shuffles;
-    setup_ = ComputePipeline(ctx, PipelineDesc{"prims/radix_setup", ctx.subgroupSize(), sizeof(gpu::RadixSetupPush)});
+    if (options.ranking != RadixRanking::Auto)
+        shape_.matchWithShuffles = options.ranking == RadixRanking::Shuffles;
+    if (options.chunkKeys != 0) {
+        if (options.chunkKeys % shape_.subgroupSize != 0)
+            throw std::logic_error("RadixSort: chunkKeys " + std::to_string(options.chunkKeys) +
+                                   " is not a multiple of the subgroup size " +
+                                   std::to_string(shape_.subgroupSize));
+        shape_.rows = options.chunkKeys / shape_.subgroupSize;
+    }
+    if (options.subgroupsPerWorkgroup != 0) {
+        if (options.subgroupsPerWorkgroup > 8)
+            throw std::logic_error("RadixSort: more than 8 subgroups per workgroup");
+        shape_.subgroups = options.subgroupsPerWorkgroup;
+    }
+    setup_ = ComputePipeline(
+        ctx, PipelineDesc{"prims/radix_setup", ctx.subgroupSize(), sizeof(gpu::RadixSetupPush)});
     for (uint32_t words = 1; words <= 2; ++words) {
         std::vector<uint32_t> spec = {shape_.rows, words, shape_.matchWithShuffles ? 1u : 0u};
         histogram_[words - 1] = ComputePipeline(
@@ -51,11 +68,13 @@ RadixSortResult RadixSort::record(CommandRecorder& rec, const RadixSortBuffers& 
     requireSpan(buffers.keysAlt, keyBytes, "RadixSort", "keysAlt");
     requireSpan(buffers.valuesAlt, VkDeviceSize(n) * 4, "RadixSort", "valuesAlt");
     requireSpan(scratch, scratchBytes(n), "RadixSort", "the scratch");
+    if (width == KeyWidth::Bits64 && (buffers.keys.address % 8 != 0 || buffers.keysAlt.address % 8 != 0))
+        throw std::logic_error("RadixSort: 64-bit keys must start at 8-byte aligned addresses");
 
     const uint32_t passes = passCount(keyBits);
     const bool alternate = passes % 2 == 1;
-    RadixSortResult result{alternate ? buffers.keysAlt : buffers.keys, alternate ? buffers.valuesAlt : buffers.values,
-                           alternate};
+    RadixSortResult result{alternate ? buffers.keysAlt : buffers.keys,
+                           alternate ? buffers.valuesAlt : buffers.values, alternate};
     auto scope = rec.scope("sort");
     const uint32_t maxChunks = chunksFor(n, shape_.chunkSize());
     if (passes == 0 || maxChunks == 0) {
@@ -66,11 +85,13 @@ RadixSortResult RadixSort::record(CommandRecorder& rec, const RadixSortBuffers& 
     const uint64_t workgroups = (maxChunks + shape_.subgroups - 1) / shape_.subgroups;
     DeviceSpan histogramCount = scratch.subspan(0, 4);
     DeviceSpan histogram = scratch.subspan(kHistogramCountBytes, VkDeviceSize(maxHistogram) * 4);
-    VkDeviceSize scanOffset = kHistogramCountBytes + prims_detail::alignUp(VkDeviceSize(maxHistogram) * 4, 256);
+    VkDeviceSize scanOffset =
+        kHistogramCountBytes + prims_detail::alignUp(VkDeviceSize(maxHistogram) * 4, 256);
     DeviceSpan scanScratch = scratch.subspan(scanOffset, scratch.sizeBytes - scanOffset);
 
     // The histogram scan needs its own length: known here for a host count, computed on the GPU otherwise.
-    ElementCount scanCount = ElementCount::fromHost(chunksFor(count.host, shape_.chunkSize()) * gpu::kRadixBuckets);
+    ElementCount scanCount =
+        ElementCount::fromHost(chunksFor(count.host, shape_.chunkSize()) * gpu::kRadixBuckets);
     if (count.onDevice()) {
         gpu::RadixSetupPush setup{count.device, histogramCount.address, count.max, shape_.chunkSize()};
         rec.bind(setup_);

@@ -1,13 +1,12 @@
 #pragma once
 // Stable LSD radix sort of key-value pairs: 32- or 64-bit keys, uint32 values, only the low `keyBits` key
 // bits (ceil(keyBits / 8) passes of 8-bit digits: a 30-bit Morton code takes 4, a 63-bit one 8). Each pass
-// is reduce-then-scan (Merrill & Grimshaw 2011): digit histograms per chunk (2048 keys owned by one
-// subgroup), one PrefixScan of them, then a scatter that ranks keys stably inside each chunk with
-// subgroup ballots or shuffles. No work-group waits for another, no subgroup waits for another, and nothing
-// assumes a subgroup size: it is a specialization constant (lavapipe 8, NVIDIA 32, AMD 64).
-// Stability is part of the contract: pairs with equal key bits keep their input order.
-// Barrier contract: see engine/prims/prims_common.h. Timing scope: "sort", with "histogram", "scan" and
-// "scatter" inside.
+// is reduce-then-scan (Merrill & Grimshaw 2011): digit histograms per chunk (2048 keys on GPUs, 8192 on CPU
+// devices, each owned by one subgroup), one PrefixScan of them, then a scatter that ranks keys stably inside
+// each chunk with subgroup ballots or shuffles. No work-group waits for another, no subgroup waits for
+// another, and nothing assumes a subgroup size: it is a specialization constant (lavapipe 8, NVIDIA 32, AMD
+// 64). Stability is part of the contract: pairs with equal key bits keep their input order. Barrier contract:
+// see engine/prims/prims_common.h. Timing scope: "sort", with "histogram", "scan" and "scatter" inside.
 #include "engine/prims/prefix_scan.h"
 #include "engine/prims/prims_common.h"
 #include "engine/vk/pipeline.h"
@@ -20,16 +19,23 @@ class Context;
 // The pairs and their ping-pong partners, each with room for count.capacity() elements. Pass p reads
 // (keys, values) when p is even and (keysAlt, valuesAlt) when odd, and writes the other pair.
 struct RadixSortBuffers {
-    DeviceSpan keys;       // the input; holds the result when passCount(keyBits) is even
+    DeviceSpan keys;  // the input; holds the result when passCount(keyBits) is even
     DeviceSpan values;
-    DeviceSpan keysAlt;    // holds the result when passCount(keyBits) is odd; contents on entry are ignored
+    DeviceSpan keysAlt;  // holds the result when passCount(keyBits) is odd; contents on entry are ignored
     DeviceSpan valuesAlt;
 };
 
 // How the scatter ranks equal digits within a row of a subgroup (shaders/prims/radix_scatter.comp). Auto
-// picks shuffles on subgroups of at most 16 lanes (a vector permute on lavapipe) and ballots on wider ones;
-// tests force each path so both stay covered on any device.
+// picks shuffles on subgroups of at most 16 lanes (a vector permute on lavapipe) and ballots on wider ones.
 enum class RadixRanking { Auto, Ballots, Shuffles };
+
+// Defaults come from the device (prims_detail::sortShape); tests force the other choices so that every
+// path stays covered on any device.
+struct RadixSortOptions {
+    RadixRanking ranking = RadixRanking::Auto;
+    uint32_t chunkKeys = 0;              // keys per subgroup chunk, a multiple of the subgroup size; 0 = auto
+    uint32_t subgroupsPerWorkgroup = 0;  // independent chunks per workgroup, 1..8; 0 = auto
+};
 
 struct RadixSortResult {
     DeviceSpan keys;
@@ -39,7 +45,7 @@ struct RadixSortResult {
 
 class RadixSort {
 public:
-    explicit RadixSort(const Context& ctx, RadixRanking ranking = RadixRanking::Auto);
+    explicit RadixSort(const Context& ctx, const RadixSortOptions& options = {});
 
     static uint32_t passCount(uint32_t keyBits) { return (keyBits + 7) / 8; }
     static bool resultInAlternate(uint32_t keyBits) { return passCount(keyBits) % 2 == 1; }
@@ -52,8 +58,8 @@ public:
 
     // Sorts count pairs by key bits [0, keyBits) (1..32 for Bits32, 1..64 for Bits64; 0 leaves the input as
     // it is). Key bits at or above keyBits are carried along but do not take part in the order.
-    RadixSortResult record(CommandRecorder& rec, const RadixSortBuffers& buffers, KeyWidth width, uint32_t keyBits,
-                           ElementCount count, DeviceSpan scratch) const;
+    RadixSortResult record(CommandRecorder& rec, const RadixSortBuffers& buffers, KeyWidth width,
+                           uint32_t keyBits, ElementCount count, DeviceSpan scratch) const;
 
 private:
     PrefixScan scan_;

@@ -15,7 +15,8 @@ public:
     explicit RunHeads(const Context& ctx);
 
     // keys: count keys of `width`; flags: count uint32, must not overlap keys. Needs no scratch.
-    void record(CommandRecorder& rec, DeviceSpan keys, KeyWidth width, DeviceSpan flags, ElementCount count) const;
+    void record(CommandRecorder& rec, DeviceSpan keys, KeyWidth width, DeviceSpan flags,
+                ElementCount count) const;
 
 private:
     ComputePipeline keys32_;

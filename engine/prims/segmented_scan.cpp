@@ -16,8 +16,9 @@ constexpr uint32_t kPairBytes = 8;  // uvec2(anyHead, sum) per tile
 SegmentedScan::SegmentedScan(const Context& ctx) : shape_(prims_detail::scanShape(ctx)) {
     prims_detail::requirePinnedSubgroupSize(ctx, "SegmentedScan");
     auto make = [&](const char* shader, uint32_t pairs) {
-        return ComputePipeline(ctx, PipelineDesc{shader, shape_.workgroupSize, sizeof(gpu::SegScanPush),
-                                                 {shape_.itemsPerThread, pairs}});
+        return ComputePipeline(
+            ctx, PipelineDesc{
+                     shader, shape_.workgroupSize, sizeof(gpu::SegScanPush), {shape_.itemsPerThread, pairs}});
     };
     reduce_ = make("prims/segscan_reduce", 0);
     reducePairs_ = make("prims/segscan_reduce", 1);
@@ -32,7 +33,8 @@ VkDeviceSize SegmentedScan::scratchBytes(uint32_t maxCount) const {
 void SegmentedScan::record(CommandRecorder& rec, DeviceSpan values, DeviceSpan flags, DeviceSpan output,
                            ElementCount count, DeviceSpan scratch) const {
     requireCount(count, "SegmentedScan");
-    prims_detail::ScanLevels plan = prims_detail::planScanLevels(count.capacity(), shape_.tileSize(), kPairBytes);
+    prims_detail::ScanLevels plan =
+        prims_detail::planScanLevels(count.capacity(), shape_.tileSize(), kPairBytes);
     VkDeviceSize bytes = static_cast<VkDeviceSize>(count.capacity()) * sizeof(uint32_t);
     requireSpan(values, bytes, "SegmentedScan", "the values");
     requireSpan(flags, bytes, "SegmentedScan", "the head flags");

@@ -16,17 +16,17 @@ class SegmentedScan {
 public:
     explicit SegmentedScan(const Context& ctx);
 
-    // Scratch for up to maxCount elements: about maxCount / 256 bytes, 0 when one tile holds them all.
+    // Scratch for up to maxCount elements: about 8 * maxCount / tile bytes, 0 when one tile holds them all.
     VkDeviceSize scratchBytes(uint32_t maxCount) const;
 
     // values, flags: count uint32 each (a flag is a head when non-zero). output may be values itself.
-    void record(CommandRecorder& rec, DeviceSpan values, DeviceSpan flags, DeviceSpan output, ElementCount count,
-                DeviceSpan scratch) const;
+    void record(CommandRecorder& rec, DeviceSpan values, DeviceSpan flags, DeviceSpan output,
+                ElementCount count, DeviceSpan scratch) const;
 
 private:
     prims_detail::PrimsShape shape_;
-    ComputePipeline reduce_;          // level 0: values + flags
-    ComputePipeline reducePairs_;     // upper levels: (anyHead, sum) pairs
+    ComputePipeline reduce_;       // level 0: values + flags
+    ComputePipeline reducePairs_;  // upper levels: (anyHead, sum) pairs
     ComputePipeline downsweep_;
     ComputePipeline downsweepPairs_;
 };

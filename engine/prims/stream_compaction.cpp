@@ -10,15 +10,19 @@ namespace rt {
 
 StreamCompaction::StreamCompaction(const Context& ctx) : scan_(ctx), shape_(prims_detail::scanShape(ctx)) {
     for (uint32_t element = 0; element < 3; ++element)
-        compact_[element] = ComputePipeline(
-            ctx, PipelineDesc{"prims/compact", shape_.workgroupSize, sizeof(gpu::CompactPush), {shape_.itemsPerThread, element}});
+        compact_[element] = ComputePipeline(ctx, PipelineDesc{"prims/compact",
+                                                              shape_.workgroupSize,
+                                                              sizeof(gpu::CompactPush),
+                                                              {shape_.itemsPerThread, element}});
 }
 
-VkDeviceSize StreamCompaction::scratchBytes(uint32_t maxCount) const { return scan_.scratchBytes(maxCount); }
+VkDeviceSize StreamCompaction::scratchBytes(uint32_t maxCount) const {
+    return scan_.scratchBytes(maxCount);
+}
 
-void StreamCompaction::record(CommandRecorder& rec, DeviceSpan flags, DeviceSpan values, CompactElement element,
-                              DeviceSpan output, ElementCount count, VkDeviceAddress keptCountAddress,
-                              DeviceSpan scratch) const {
+void StreamCompaction::record(CommandRecorder& rec, DeviceSpan flags, DeviceSpan values,
+                              CompactElement element, DeviceSpan output, ElementCount count,
+                              VkDeviceAddress keptCountAddress, DeviceSpan scratch) const {
     requireCount(count, "StreamCompaction");
     if (keptCountAddress == 0 || keptCountAddress % 4 != 0)
         throw std::logic_error("StreamCompaction: the kept-count address is null or not 4-byte aligned");
@@ -26,9 +30,12 @@ void StreamCompaction::record(CommandRecorder& rec, DeviceSpan flags, DeviceSpan
     VkDeviceSize n = count.capacity();
     VkDeviceSize elementBytes = element == CompactElement::Uint64 ? 8 : 4;
     requireSpan(flags, n * 4, "StreamCompaction", "the flags");
-    if (element != CompactElement::Index) requireSpan(values, n * elementBytes, "StreamCompaction", "the values");
+    if (element != CompactElement::Index)
+        requireSpan(values, n * elementBytes, "StreamCompaction", "the values");
     requireSpan(output, n * elementBytes, "StreamCompaction", "the output");
     requireSpan(scratch, plan.scratchBytes, "StreamCompaction", "the scratch");
+    if (element == CompactElement::Uint64 && (values.address % 8 != 0 || output.address % 8 != 0))
+        throw std::logic_error("StreamCompaction: uint64 elements must start at 8-byte aligned addresses");
 
     auto scope = rec.scope("compact");
     if (plan.top() > 0) {

@@ -23,13 +23,15 @@ class StreamCompaction {
 public:
     explicit StreamCompaction(const Context& ctx);
 
-    // Scratch for up to maxCount elements: about maxCount / 512 bytes, 0 when one tile holds them all.
+    // Scratch for up to maxCount elements: about 4 * maxCount / tileSize() bytes, 0 when one tile holds them
+    // all.
     VkDeviceSize scratchBytes(uint32_t maxCount) const;
 
     // flags: count uint32; values: count elements (unused for Index); output: room for count elements, must
     // not overlap values or flags. keptCountAddress (required, 4-byte aligned) receives the kept count.
-    void record(CommandRecorder& rec, DeviceSpan flags, DeviceSpan values, CompactElement element, DeviceSpan output,
-                ElementCount count, VkDeviceAddress keptCountAddress, DeviceSpan scratch) const;
+    void record(CommandRecorder& rec, DeviceSpan flags, DeviceSpan values, CompactElement element,
+                DeviceSpan output, ElementCount count, VkDeviceAddress keptCountAddress,
+                DeviceSpan scratch) const;
 
 private:
     PrefixScan scan_;

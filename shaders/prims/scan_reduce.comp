@@ -12,6 +12,7 @@
 #include "lib/scan.glsl"
 
 layout(constant_id = 2) const uint kItemsPerThread = 8;
+layout(constant_id = 3) const uint kPairLoads = 0;  // input 8-byte aligned: load two elements per uint64
 layout(push_constant, scalar) uniform Push { ScanPush pc; };
 
 void main() {
@@ -22,12 +23,28 @@ void main() {
     bool normalize = (pc.flags & kScanNormalize) != 0u;
     UintArray src = UintArray(pc.src);
     // Work-group-strided order: the sum does not care, and each load instruction covers consecutive words.
-    uint first = tile * tileSize + gl_LocalInvocationIndex;
+    // With kPairLoads each invocation reads uint64 pairs: on lavapipe a load costs the same per lane
+    // whatever its width up to 64 bits, so this halves the cost of the kernel.
     uint sum = 0u;
-    [[unroll]] for (uint i = 0u; i < kItemsPerThread; ++i) {
-        uint idx = first + i * kWorkgroupSize;
-        uint x = idx < n ? src.v[idx] : 0u;
-        sum += normalize ? min(x, 1u) : x;
+    if (kPairLoads != 0u) {
+        uint firstPair = (tile * tileSize) / 2u + gl_LocalInvocationIndex;
+        [[unroll]] for (uint i = 0u; i < kItemsPerThread / 2u; ++i) {
+            uint idx = 2u * (firstPair + i * kWorkgroupSize);
+            uvec2 x = uvec2(0u);
+            if (idx + 1u < n) {
+                x = unpackUint2x32(Uint64Array(pc.src).v[idx / 2u]);
+            } else if (idx < n) {
+                x.x = src.v[idx];
+            }
+            sum += normalize ? min(x.x, 1u) + min(x.y, 1u) : x.x + x.y;
+        }
+    } else {
+        uint first = tile * tileSize + gl_LocalInvocationIndex;
+        [[unroll]] for (uint i = 0u; i < kItemsPerThread; ++i) {
+            uint idx = first + i * kWorkgroupSize;
+            uint x = idx < n ? src.v[idx] : 0u;
+            sum += normalize ? min(x, 1u) : x;
+        }
     }
     uint total = workgroupAdd(sum);
     if (gl_LocalInvocationIndex == 0u) UintArray(pc.dst).v[tile] = total;

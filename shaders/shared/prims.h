@@ -14,8 +14,8 @@ RT_GPU_CONST kRadixBits = 8;
 RT_GPU_CONST kRadixBuckets = 256;
 
 // ScanPush::flags bits.
-RT_GPU_CONST kScanInclusive = 1;   // downsweep: out[i] = sum(in[0..i]) instead of sum(in[0..i))
-RT_GPU_CONST kScanNormalize = 2;   // read each input as (x != 0 ? 1 : 0): head flags and keep flags
+RT_GPU_CONST kScanInclusive = 1;  // downsweep: out[i] = sum(in[0..i]) instead of sum(in[0..i))
+RT_GPU_CONST kScanNormalize = 2;  // read each input as (x != 0 ? 1 : 0): head flags and keep flags
 
 // prims/scan_reduce and prims/scan_downsweep: one level of a reduce-then-scan. Level l has
 // ceil(count / tile^l) elements; level l+1 holds one partial sum per tile of level l.
@@ -28,16 +28,16 @@ struct ScanPush {
     uint hostCount;
     uint maxCount;
     uint level;
-    uint flags;                    // kScanInclusive | kScanNormalize
+    uint flags;  // kScanInclusive | kScanNormalize
 };
 
 // prims/segscan_reduce and prims/segscan_downsweep: inclusive segmented sum, segments start where
 // flags[i] != 0 (element 0 always starts one). Upper levels hold (anyHead, sumSinceLastHead) pairs as uvec2.
 struct SegScanPush {
-    RtDeviceAddress values;        // level 0: uint32 values; upper levels: uvec2 pairs
-    RtDeviceAddress flags;         // level 0 only: uint32 head flags
-    RtDeviceAddress dst;           // reduce: one pair per tile; downsweep: level 0 uint32 sums, upper levels pairs
-    RtDeviceAddress offsets;       // downsweep: exclusive segmented scan of this level's tile pairs; 0 at the top
+    RtDeviceAddress values;   // level 0: uint32 values; upper levels: uvec2 pairs
+    RtDeviceAddress flags;    // level 0 only: uint32 head flags
+    RtDeviceAddress dst;      // reduce: one pair per tile; downsweep: level 0 uint32 sums, upper levels pairs
+    RtDeviceAddress offsets;  // downsweep: exclusive segmented scan of this level's tile pairs; 0 at the top
     RtDeviceAddress countAddress;
     uint hostCount;
     uint maxCount;
@@ -58,11 +58,12 @@ struct RunHeadsPush {
 // writing the scan. Element width is a spec constant: 0 = write the element's index, 1 = uint32, 2 = uint64.
 struct CompactPush {
     RtDeviceAddress flags;
-    RtDeviceAddress values;        // unused when writing indices
+    RtDeviceAddress values;  // unused when writing indices
     RtDeviceAddress dst;
-    RtDeviceAddress offsets;       // exclusive scan of the per-tile keep counts; 0 when one tile covers all
+    RtDeviceAddress offsets;  // exclusive scan of the per-tile keep counts; 0 when one tile covers all
     RtDeviceAddress countAddress;
-    RtDeviceAddress keptAddress;   // written with the kept count when offsets == 0 (else by the scan's top level)
+    RtDeviceAddress
+        keptAddress;  // written with the kept count when offsets == 0 (else by the scan's top level)
     uint hostCount;
     uint maxCount;
 };
@@ -70,16 +71,16 @@ struct CompactPush {
 // prims/radix_histogram and prims/radix_scatter: one 8-bit LSD pass. histogram[d * chunkCount + c] is the
 // count of digit d in chunk c (digit-major, so one exclusive scan of it gives every chunk its offsets).
 struct RadixPush {
-    RtDeviceAddress keysIn;        // uint32, or uint64 when the kKeyWords spec constant is 2
-    RtDeviceAddress valuesIn;      // uint32
+    RtDeviceAddress keysIn;    // uint32, or uint64 when the kKeyWords spec constant is 2
+    RtDeviceAddress valuesIn;  // uint32
     RtDeviceAddress keysOut;
     RtDeviceAddress valuesOut;
-    RtDeviceAddress histogram;     // kRadixBuckets * chunkCount uint32; scanned in place between the kernels
+    RtDeviceAddress histogram;  // kRadixBuckets * chunkCount uint32; scanned in place between the kernels
     RtDeviceAddress countAddress;
     uint hostCount;
     uint maxCount;
-    uint shift;                    // lowest key bit of this pass's digit, a multiple of kRadixBits
-    uint digitBits;                // 1..8: fewer on the last pass of a keyBits that is not a multiple of 8
+    uint shift;      // lowest key bit of this pass's digit, a multiple of kRadixBits
+    uint digitBits;  // 1..8: fewer on the last pass of a keyBits that is not a multiple of 8
 };
 
 // prims/radix_setup: for a device count, writes ceil(min(count, maxCount) / chunkSize) * kRadixBuckets, the

@@ -23,7 +23,8 @@ namespace {
 constexpr uint32_t kSentinel = 0xDEADBEEFu;
 
 template <class T>
-Buffer makeBuffer(Context& ctx, const std::vector<T>& values, const std::string& name, size_t extraElements = 0) {
+Buffer makeBuffer(Context& ctx, const std::vector<T>& values, const std::string& name,
+                  size_t extraElements = 0) {
     std::vector<T> padded = values;
     padded.resize(values.size() + extraElements, static_cast<T>(kSentinel));
     Buffer buffer(ctx, std::max<size_t>(padded.size(), 1) * sizeof(T), MemoryUsage::DeviceLocal, name);
@@ -57,20 +58,21 @@ protected:
     // Sizes around every boundary the kernels have: subgroup, workgroup, tile, a level of tiles.
     std::vector<uint32_t> edgeSizes(uint32_t tile) const {
         uint32_t subgroup = const_cast<PrimsScanTest*>(this)->ctx().subgroupSize();
-        return {0,         1,        2,        subgroup - 1, subgroup, subgroup + 1, 255,          256, 257,
-                tile - 1,  tile,     tile + 1, 3 * tile + 5, 4095,     4097,         (1u << 16) + 1,
+        return {0,           1,        2,    subgroup - 1, subgroup,     subgroup + 1, 255,  256,
+                257,         tile - 1, tile, tile + 1,     3 * tile + 5, 4095,         4097, (1u << 16) + 1,
                 tile * 7 + 1};
     }
 };
 
 TEST_F(PrimsScanTest, ExclusiveAndInclusiveMatchStdAtEdgeSizes) {
     PrefixScan scan(ctx());
-    uint32_t tile = scan.levels(1).tileSize;
+    uint32_t tile = scan.tileSize();
     struct Case {
         uint32_t n;
         ScanMode mode;
         bool inPlace;
         std::vector<uint32_t> input;
+        uint32_t shift = 0;  // elements between the buffer start and the array
         Buffer in, out, scratch, total;
     };
     std::vector<std::unique_ptr<Case>> cases;
@@ -83,12 +85,22 @@ TEST_F(PrimsScanTest, ExclusiveAndInclusiveMatchStdAtEdgeSizes) {
             c->mode = mode;
             c->inPlace = (seed % 3) == 0;
             c->input = randomWords(n, seed++);
-            c->in = makeBuffer(ctx(), c->input, "test/scan-in", 3);
-            c->out = c->inPlace ? Buffer() : makeBuffer(ctx(), std::vector<uint32_t>(n, 0), "test/scan-out", 3);
-            c->scratch = Buffer(ctx(), std::max<VkDeviceSize>(scan.scratchBytes(n), 4), MemoryUsage::DeviceLocal, "test/scan-scratch");
+            // Every fourth case starts its arrays 4 bytes into the buffer: the scan's uint32 path (the
+            // uint64-pair kernels need 8-byte alignment).
+            c->shift = seed % 4 == 0 ? 1 : 0;
+            std::vector<uint32_t> stored(c->shift, kSentinel);
+            stored.insert(stored.end(), c->input.begin(), c->input.end());
+            c->in = makeBuffer(ctx(), stored, "test/scan-in", 3);
+            c->out = c->inPlace
+                         ? Buffer()
+                         : makeBuffer(ctx(), std::vector<uint32_t>(n + c->shift, 0), "test/scan-out", 3);
+            c->scratch = Buffer(ctx(), std::max<VkDeviceSize>(scan.scratchBytes(n), 4),
+                                MemoryUsage::DeviceLocal, "test/scan-scratch");
             c->total = makeBuffer(ctx(), std::vector<uint32_t>{kSentinel}, "test/scan-total");
             const Buffer& out = c->inPlace ? c->in : c->out;
-            scan.record(rec, c->in, out, ElementCount::fromHost(n), mode, c->scratch, c->total.address());
+            VkDeviceSize offset = c->shift * 4ull, bytes = (n + 3) * 4ull;
+            scan.record(rec, DeviceSpan(c->in, offset, bytes), DeviceSpan(out, offset, bytes),
+                        ElementCount::fromHost(n), mode, c->scratch, c->total.address());
             cases.push_back(std::move(c));
         }
     }
@@ -100,14 +112,46 @@ TEST_F(PrimsScanTest, ExclusiveAndInclusiveMatchStdAtEdgeSizes) {
         else
             std::inclusive_scan(c->input.begin(), c->input.end(), expected.begin());
         const Buffer& out = c->inPlace ? c->in : c->out;
-        EXPECT_EQ(readBack<uint32_t>(out, c->n + 3), expected)
-            << "n " << c->n << (c->mode == ScanMode::Exclusive ? " exclusive" : " inclusive") << (c->inPlace ? " in place" : "");
+        std::vector<uint32_t> got = readBack<uint32_t>(out, c->shift + c->n + 3);
+        got.erase(got.begin(), got.begin() + c->shift);
+        EXPECT_EQ(got, expected) << "n " << c->n
+                                 << (c->mode == ScanMode::Exclusive ? " exclusive" : " inclusive")
+                                 << (c->inPlace ? " in place" : "");
         uint32_t sum = std::accumulate(c->input.begin(), c->input.end(), 0u);
         EXPECT_EQ(readBack<uint32_t>(c->total, 1)[0], sum) << "total, n " << c->n;
     }
 }
 
-// Three levels (2^26 > tile^2 for a 2048-element tile), in place, with the count read from the GPU.
+// The device picks one shape (lavapipe: 64 invocations x 16 elements). GPUs use 256 x 8, which on an 8-wide
+// device also has more subgroups than lanes (the chunked subgroup-sum scan of lib/scan.glsl); 32 x 2 makes
+// 64-element tiles, so 300001 elements take four levels.
+TEST_F(PrimsScanTest, OtherDeviceShapes) {
+    uint32_t sg = ctx().subgroupSize();
+    for (PrefixScanOptions options : {PrefixScanOptions{256, 8}, PrefixScanOptions{std::max(32u, sg), 2}}) {
+        PrefixScan scan(ctx(), options);
+        uint32_t tile = scan.tileSize();
+        for (uint32_t n : {0u, 1u, tile - 1, tile + 1, tile * tile + 7, 300001u}) {
+            std::vector<uint32_t> input = randomWords(n, n + tile);
+            Buffer in = makeBuffer(ctx(), input, "test/scan-in", 1);
+            Buffer out = makeBuffer(ctx(), std::vector<uint32_t>(n, 0), "test/scan-out", 1);
+            Buffer total = makeBuffer(ctx(), std::vector<uint32_t>{kSentinel}, "test/scan-total");
+            Buffer scratch(ctx(), std::max<VkDeviceSize>(scan.scratchBytes(n), 4), MemoryUsage::DeviceLocal,
+                           "test/scan-scratch");
+            CommandRecorder rec(ctx());
+            scan.record(rec, in, out, ElementCount::fromHost(n), ScanMode::Inclusive, scratch,
+                        total.address());
+            rec.submitAndWait();
+            std::vector<uint32_t> expected(n + 1, kSentinel);
+            std::inclusive_scan(input.begin(), input.end(), expected.begin());
+            EXPECT_TRUE(readBack<uint32_t>(out, n + 1) == expected) << "tile " << tile << ", n " << n;
+            EXPECT_EQ(readBack<uint32_t>(total, 1)[0], std::accumulate(input.begin(), input.end(), 0u));
+        }
+    }
+    EXPECT_THROW(PrefixScan(ctx(), {sg + 1, 8}), std::logic_error);
+    EXPECT_THROW(PrefixScan(ctx(), {0, 3}), std::logic_error);
+}
+
+// Three levels (2^26 > tile^2), in place, with the count read from the GPU.
 TEST_F(PrimsScanTest, LargeInPlaceWithDeviceCount) {
     PrefixScan scan(ctx());
     const uint32_t n = (1u << 26) - 3;
@@ -116,8 +160,8 @@ TEST_F(PrimsScanTest, LargeInPlaceWithDeviceCount) {
     Buffer count = makeBuffer(ctx(), std::vector<uint32_t>{n, kSentinel}, "test/scan-count");
     Buffer scratch(ctx(), scan.scratchBytes(1u << 26), MemoryUsage::DeviceLocal, "test/scan-scratch");
     CommandRecorder rec(ctx());
-    scan.record(rec, data, data, ElementCount::fromDevice(count.address(), 1u << 26), ScanMode::Exclusive, scratch,
-                count.address() + 4);
+    scan.record(rec, data, data, ElementCount::fromDevice(count.address(), 1u << 26), ScanMode::Exclusive,
+                scratch, count.address() + 4);
     rec.submitAndWait();
     std::vector<uint32_t> expected(n + 3, kSentinel);
     std::exclusive_scan(input.begin(), input.end(), expected.begin(), 0u);
@@ -130,7 +174,7 @@ TEST_F(PrimsScanTest, LargeInPlaceWithDeviceCount) {
 // A GPU count below `max` scans only the prefix and leaves the rest alone; counts above `max` are clamped.
 TEST_F(PrimsScanTest, DeviceCountsBelowAndAboveMax) {
     PrefixScan scan(ctx());
-    const uint32_t maxCount = 3 * scan.levels(1).tileSize * scan.levels(1).tileSize / 2;  // two levels
+    const uint32_t maxCount = 3 * scan.tileSize() * scan.tileSize() / 2;  // two levels
     std::vector<uint32_t> input = randomWords(maxCount, 5);
     struct Case {
         uint32_t deviceCount;
@@ -143,9 +187,10 @@ TEST_F(PrimsScanTest, DeviceCountsBelowAndAboveMax) {
         c->deviceCount = deviceCount;
         c->data = makeBuffer(ctx(), input, "test/scan-data", 1);
         c->count = makeBuffer(ctx(), std::vector<uint32_t>{deviceCount, kSentinel}, "test/scan-count");
-        c->scratch = Buffer(ctx(), scan.scratchBytes(maxCount), MemoryUsage::DeviceLocal, "test/scan-scratch");
-        scan.record(rec, c->data, c->data, ElementCount::fromDevice(c->count.address(), maxCount), ScanMode::Inclusive,
-                    c->scratch, c->count.address() + 4);
+        c->scratch =
+            Buffer(ctx(), scan.scratchBytes(maxCount), MemoryUsage::DeviceLocal, "test/scan-scratch");
+        scan.record(rec, c->data, c->data, ElementCount::fromDevice(c->count.address(), maxCount),
+                    ScanMode::Inclusive, c->scratch, c->count.address() + 4);
         cases.push_back(std::move(c));
     }
     rec.submitAndWait();
@@ -154,12 +199,14 @@ TEST_F(PrimsScanTest, DeviceCountsBelowAndAboveMax) {
         std::vector<uint32_t> expected = input;
         expected.push_back(kSentinel);
         std::inclusive_scan(input.begin(), input.begin() + n, expected.begin());
-        EXPECT_TRUE(readBack<uint32_t>(c->data, maxCount + 1) == expected) << "device count " << c->deviceCount;
+        EXPECT_TRUE(readBack<uint32_t>(c->data, maxCount + 1) == expected)
+            << "device count " << c->deviceCount;
         EXPECT_EQ(readBack<uint32_t>(c->count, 2)[1], std::accumulate(input.begin(), input.begin() + n, 0u));
     }
 }
 
-std::vector<uint32_t> segmentedReference(const std::vector<uint32_t>& values, const std::vector<uint32_t>& flags) {
+std::vector<uint32_t> segmentedReference(const std::vector<uint32_t>& values,
+                                         const std::vector<uint32_t>& flags) {
     std::vector<uint32_t> out(values.size());
     uint32_t run = 0;
     for (size_t i = 0; i < values.size(); ++i) {
@@ -171,7 +218,7 @@ std::vector<uint32_t> segmentedReference(const std::vector<uint32_t>& values, co
 
 TEST_F(PrimsScanTest, SegmentedScanMatchesReference) {
     SegmentedScan segscan(ctx());
-    uint32_t tile = PrefixScan(ctx()).levels(1).tileSize;
+    uint32_t tile = PrefixScan(ctx()).tileSize();
     struct Case {
         uint32_t n;
         double density;
@@ -194,7 +241,8 @@ TEST_F(PrimsScanTest, SegmentedScanMatchesReference) {
             c->valuesBuffer = makeBuffer(ctx(), c->values, "test/segscan-values", 2);
             c->flagsBuffer = makeBuffer(ctx(), c->flags, "test/segscan-flags");
             c->out = makeBuffer(ctx(), std::vector<uint32_t>(n, 0), "test/segscan-out", 2);
-            c->scratch = Buffer(ctx(), std::max<VkDeviceSize>(segscan.scratchBytes(n), 4), MemoryUsage::DeviceLocal, "test/segscan-scratch");
+            c->scratch = Buffer(ctx(), std::max<VkDeviceSize>(segscan.scratchBytes(n), 4),
+                                MemoryUsage::DeviceLocal, "test/segscan-scratch");
             bool inPlace = seed % 4 == 0;
             segscan.record(rec, c->valuesBuffer, c->flagsBuffer, inPlace ? c->valuesBuffer : c->out,
                            ElementCount::fromHost(n), c->scratch);
@@ -206,7 +254,8 @@ TEST_F(PrimsScanTest, SegmentedScanMatchesReference) {
     for (const auto& c : cases) {
         std::vector<uint32_t> expected = segmentedReference(c->values, c->flags);
         expected.resize(c->n + 2, kSentinel);
-        EXPECT_TRUE(readBack<uint32_t>(c->out, c->n + 2) == expected) << "n " << c->n << " density " << c->density;
+        EXPECT_TRUE(readBack<uint32_t>(c->out, c->n + 2) == expected)
+            << "n " << c->n << " density " << c->density;
     }
 }
 
@@ -222,10 +271,12 @@ TEST_F(PrimsScanTest, SegmentedScanWithDeviceCount) {
     Buffer count = makeBuffer(ctx(), std::vector<uint32_t>{n}, "test/segscan-count");
     Buffer scratch(ctx(), segscan.scratchBytes(maxCount), MemoryUsage::DeviceLocal, "test/segscan-scratch");
     CommandRecorder rec(ctx());
-    segscan.record(rec, valuesBuffer, flagsBuffer, out, ElementCount::fromDevice(count.address(), maxCount), scratch);
+    segscan.record(rec, valuesBuffer, flagsBuffer, out, ElementCount::fromDevice(count.address(), maxCount),
+                   scratch);
     rec.submitAndWait();
-    std::vector<uint32_t> expected = segmentedReference(std::vector<uint32_t>(values.begin(), values.begin() + n),
-                                                        std::vector<uint32_t>(flags.begin(), flags.begin() + n));
+    std::vector<uint32_t> expected =
+        segmentedReference(std::vector<uint32_t>(values.begin(), values.begin() + n),
+                           std::vector<uint32_t>(flags.begin(), flags.begin() + n));
     expected.resize(maxCount, kSentinel);
     EXPECT_TRUE(readBack<uint32_t>(out, maxCount) == expected);
 }
@@ -262,7 +313,7 @@ TEST_F(PrimsScanTest, RunHeadsFor32And64BitKeys) {
 
 TEST_F(PrimsScanTest, StreamCompactionKeepsFlaggedElementsInOrder) {
     StreamCompaction compaction(ctx());
-    uint32_t tile = PrefixScan(ctx()).levels(1).tileSize;
+    uint32_t tile = PrefixScan(ctx()).tileSize();
     struct Case {
         uint32_t n;
         CompactElement element;
@@ -277,7 +328,8 @@ TEST_F(PrimsScanTest, StreamCompactionKeepsFlaggedElementsInOrder) {
     std::vector<uint32_t> sizes = edgeSizes(tile);
     sizes.push_back(tile * tile + 7);
     for (uint32_t n : sizes) {
-        for (CompactElement element : {CompactElement::Index, CompactElement::Uint32, CompactElement::Uint64}) {
+        for (CompactElement element :
+             {CompactElement::Index, CompactElement::Uint32, CompactElement::Uint64}) {
             auto c = std::make_unique<Case>();
             c->n = n;
             c->element = element;
@@ -297,10 +349,12 @@ TEST_F(PrimsScanTest, StreamCompactionKeepsFlaggedElementsInOrder) {
             size_t words = element == CompactElement::Uint64 ? 2 : 1;
             c->out = makeBuffer(ctx(), std::vector<uint32_t>(n * words + 2, kSentinel), "test/compact-out");
             c->count = makeBuffer(ctx(), std::vector<uint32_t>{n, kSentinel}, "test/compact-count");
-            c->scratch = Buffer(ctx(), std::max<VkDeviceSize>(compaction.scratchBytes(n), 4), MemoryUsage::DeviceLocal, "test/compact-scratch");
-            ElementCount count = c->deviceCount ? ElementCount::fromDevice(c->count.address(), n) : ElementCount::fromHost(n);
-            compaction.record(rec, c->flagsBuffer, c->valuesBuffer, element, c->out, count, c->count.address() + 4,
-                              c->scratch);
+            c->scratch = Buffer(ctx(), std::max<VkDeviceSize>(compaction.scratchBytes(n), 4),
+                                MemoryUsage::DeviceLocal, "test/compact-scratch");
+            ElementCount count =
+                c->deviceCount ? ElementCount::fromDevice(c->count.address(), n) : ElementCount::fromHost(n);
+            compaction.record(rec, c->flagsBuffer, c->valuesBuffer, element, c->out, count,
+                              c->count.address() + 4, c->scratch);
             cases.push_back(std::move(c));
         }
     }

@@ -25,12 +25,18 @@ enum class Distribution { Random, AllEqual, Sorted, Reversed, HighBitsOnly, FewD
 
 const char* name(Distribution d) {
     switch (d) {
-        case Distribution::Random: return "random";
-        case Distribution::AllEqual: return "all equal";
-        case Distribution::Sorted: return "sorted";
-        case Distribution::Reversed: return "reversed";
-        case Distribution::HighBitsOnly: return "high bits only";
-        case Distribution::FewDistinct: return "few distinct";
+        case Distribution::Random:
+            return "random";
+        case Distribution::AllEqual:
+            return "all equal";
+        case Distribution::Sorted:
+            return "sorted";
+        case Distribution::Reversed:
+            return "reversed";
+        case Distribution::HighBitsOnly:
+            return "high bits only";
+        case Distribution::FewDistinct:
+            return "few distinct";
     }
     return "?";
 }
@@ -43,12 +49,24 @@ std::vector<uint64_t> makeKeys(size_t n, Distribution d, uint32_t width, uint32_
     for (size_t i = 0; i < n; ++i) {
         uint64_t r = rng() & widthMask;
         switch (d) {
-            case Distribution::Random: keys[i] = r; break;
-            case Distribution::AllEqual: keys[i] = 0x5A5A5A5A5A5A5A5Aull & widthMask; break;
-            case Distribution::Sorted: keys[i] = i * 2654435761ull % (1ull << 20) + (uint64_t(i) << 20); break;
-            case Distribution::Reversed: keys[i] = (uint64_t(n - i) << (width - 24)) & widthMask; break;
-            case Distribution::HighBitsOnly: keys[i] = (r >> (width - 3)) << (width - 3); break;
-            case Distribution::FewDistinct: keys[i] = (r % 5) * 0x0101010101010101ull & widthMask; break;
+            case Distribution::Random:
+                keys[i] = r;
+                break;
+            case Distribution::AllEqual:
+                keys[i] = 0x5A5A5A5A5A5A5A5Aull & widthMask;
+                break;
+            case Distribution::Sorted:
+                keys[i] = i * 2654435761ull % (1ull << 20) + (uint64_t(i) << 20);
+                break;
+            case Distribution::Reversed:
+                keys[i] = (uint64_t(n - i) << (width - 24)) & widthMask;
+                break;
+            case Distribution::HighBitsOnly:
+                keys[i] = (r >> (width - 3)) << (width - 3);
+                break;
+            case Distribution::FewDistinct:
+                keys[i] = (r % 5) * 0x0101010101010101ull & widthMask;
+                break;
         }
         keys[i] &= widthMask;
     }
@@ -105,9 +123,11 @@ protected:
         c->keysAlt = make(std::vector<uint32_t>(slots * words, kSentinel), "test/sort-keys-alt");
         c->valuesAlt = make(std::vector<uint32_t>(slots, kSentinel), "test/sort-values-alt");
         c->count = make({n}, "test/sort-count");
-        c->scratch = Buffer(ctx(), sort.scratchBytes(capacity), MemoryUsage::DeviceLocal, "test/sort-scratch");
+        c->scratch =
+            Buffer(ctx(), sort.scratchBytes(capacity), MemoryUsage::DeviceLocal, "test/sort-scratch");
         RadixSortBuffers buffers{c->keysBuffer, c->valuesBuffer, c->keysAlt, c->valuesAlt};
-        ElementCount count = deviceCount ? ElementCount::fromDevice(c->count.address(), capacity) : ElementCount::fromHost(n);
+        ElementCount count =
+            deviceCount ? ElementCount::fromDevice(c->count.address(), capacity) : ElementCount::fromHost(n);
         RadixSortResult result = sort.record(rec, buffers, width, keyBits, count, c->scratch);
         c->inAlternate = result.inAlternate;
         EXPECT_EQ(result.inAlternate, RadixSort::resultInAlternate(keyBits));
@@ -143,14 +163,17 @@ TEST_F(PrimsSortTest, EdgeSizesAndDistributions32) {
     RadixSort sort(ctx());
     uint32_t tile = sort.chunkSize();
     uint32_t sg = ctx().subgroupSize();
-    std::vector<uint32_t> sizes = {0, 1, 2, sg - 1, sg, sg + 1, 127, 128, 129, 255, 256, 257, tile - 1, tile,
-                                   tile + 1, 2 * tile + 17, 4095, 4097, 65535, 65537};
+    std::vector<uint32_t> sizes = {0,    1,    2,     sg - 1, sg,       sg + 1, 127,      128,
+                                   129,  255,  256,   257,    tile - 1, tile,   tile + 1, 2 * tile + 17,
+                                   4095, 4097, 65535, 65537};
     std::vector<std::unique_ptr<SortCase>> cases;
     CommandRecorder rec(ctx());
     uint32_t seed = 1;
     for (uint32_t n : sizes) {
         cases.push_back(prepare(sort, rec, n, KeyWidth::Bits32, 32, Distribution::Random, false, seed++));
-        if (n > 2 && n % 2 == 1) cases.push_back(prepare(sort, rec, n, KeyWidth::Bits32, 32, Distribution::FewDistinct, true, seed++));
+        if (n > 2 && n % 2 == 1)
+            cases.push_back(
+                prepare(sort, rec, n, KeyWidth::Bits32, 32, Distribution::FewDistinct, true, seed++));
     }
     for (Distribution d : {Distribution::AllEqual, Distribution::Sorted, Distribution::Reversed,
                            Distribution::HighBitsOnly, Distribution::FewDistinct})
@@ -173,7 +196,8 @@ TEST_F(PrimsSortTest, FewerKeyBitsIgnoreTheBitsAbove) {
         for (Distribution d : {Distribution::Random, Distribution::HighBitsOnly})
             cases.push_back(prepare(sort, rec, 10007, KeyWidth::Bits32, bits, d, bits % 2 == 0, seed++));
     for (uint32_t bits : {1u, 31u, 40u, 57u})
-        cases.push_back(prepare(sort, rec, 10007, KeyWidth::Bits64, bits, Distribution::Random, false, seed++));
+        cases.push_back(
+            prepare(sort, rec, 10007, KeyWidth::Bits64, bits, Distribution::Random, false, seed++));
     rec.submitAndWait();
     for (const auto& c : cases) check(*c);
 }
@@ -185,7 +209,8 @@ TEST_F(PrimsSortTest, SixtyFourBitKeys) {
     CommandRecorder rec(ctx());
     uint32_t seed = 80;
     for (uint32_t n : {0u, 1u, 2u, 257u, tile - 1, tile + 1, 3 * tile + 3})
-        cases.push_back(prepare(sort, rec, n, KeyWidth::Bits64, 64, Distribution::Random, n % 2 == 1, seed++));
+        cases.push_back(
+            prepare(sort, rec, n, KeyWidth::Bits64, 64, Distribution::Random, n % 2 == 1, seed++));
     for (Distribution d : {Distribution::AllEqual, Distribution::Sorted, Distribution::Reversed,
                            Distribution::HighBitsOnly, Distribution::FewDistinct})
         cases.push_back(prepare(sort, rec, 2 * tile + 5, KeyWidth::Bits64, 63, d, false, seed++));
@@ -225,6 +250,58 @@ TEST_F(PrimsSortTest, DeviceCountBelowMax) {
     clamped->count.upload(std::vector<uint32_t>{3000 + 5000});
     rec.submitAndWait();
     check(*clamped);
+}
+
+// The device picks one shape and one ranking (on lavapipe: 8192-key chunks, one per workgroup, shuffles).
+// These run the others on whatever device runs the tests: the GPU shape (2048-key chunks, 8 per
+// workgroup) with ballots and with shuffles, and a tiny odd shape that makes many chunks and workgroups.
+TEST_F(PrimsSortTest, EveryRankingAndShape) {
+    uint32_t sg = ctx().subgroupSize();
+    struct Config {
+        const char* name;
+        RadixSortOptions options;
+    };
+    const Config configs[] = {
+        {"gpu shape, ballots", {RadixRanking::Ballots, 2048, 8}},
+        {"gpu shape, shuffles", {RadixRanking::Shuffles, 2048, 8}},
+        {"default shape, ballots", {RadixRanking::Ballots, 0, 0}},
+        {"3-row chunks, 3 per workgroup, shuffles", {RadixRanking::Shuffles, 3 * sg, 3}},
+    };
+    for (const Config& config : configs) {
+        SCOPED_TRACE(config.name);
+        RadixSort sort(ctx(), config.options);
+        uint32_t chunk = sort.chunkSize();
+        std::vector<std::unique_ptr<SortCase>> cases;
+        CommandRecorder rec(ctx());
+        uint32_t seed = 900;
+        for (uint32_t n : {0u, 1u, sg - 1, sg + 1, chunk - 1, chunk, chunk + 1, 17 * chunk + 5, 30011u}) {
+            cases.push_back(
+                prepare(sort, rec, n, KeyWidth::Bits32, 32, Distribution::Random, n % 2 == 1, seed++));
+            cases.push_back(
+                prepare(sort, rec, n, KeyWidth::Bits64, 40, Distribution::FewDistinct, false, seed++));
+        }
+        cases.push_back(
+            prepare(sort, rec, 5 * chunk + 3, KeyWidth::Bits32, 32, Distribution::AllEqual, false, seed++));
+        cases.push_back(
+            prepare(sort, rec, 5 * chunk + 3, KeyWidth::Bits32, 24, Distribution::Reversed, true, seed++));
+        rec.submitAndWait();
+        for (const auto& c : cases) check(*c);
+    }
+}
+
+TEST_F(PrimsSortTest, RejectsBadOptionsAndSpans) {
+    uint32_t sg = ctx().subgroupSize();
+    EXPECT_THROW(RadixSort(ctx(), {RadixRanking::Auto, sg + 1, 0}), std::logic_error);
+    EXPECT_THROW(RadixSort(ctx(), {RadixRanking::Auto, 0, 9}), std::logic_error);
+    RadixSort sort(ctx());
+    Buffer small(ctx(), 64, MemoryUsage::DeviceLocal, "test/sort-small");
+    Buffer scratch(ctx(), sort.scratchBytes(1000), MemoryUsage::DeviceLocal, "test/sort-scratch");
+    CommandRecorder rec(ctx());
+    RadixSortBuffers buffers{small, small, small, small};
+    EXPECT_THROW(sort.record(rec, buffers, KeyWidth::Bits32, 32, ElementCount::fromHost(1000), scratch),
+                 std::logic_error);
+    EXPECT_THROW(sort.record(rec, buffers, KeyWidth::Bits32, 33, ElementCount::fromHost(4), scratch),
+                 std::logic_error);
 }
 
 TEST_F(PrimsSortTest, Large32BitSort) {
