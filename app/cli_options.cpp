@@ -69,7 +69,7 @@ CliParseResult parseCommandLine(int argc, char** argv, CliOptions& o) {
 
     const std::string scene = "Scene", rendering = "Rendering", output = "Output", device = "Device",
                       diagnostics = "Diagnostics";
-    app.add_option("--scene,scene", o.scenePath, "glTF 2.0 scene (.gltf or .glb); without one, the default job runs")
+    app.add_option("--scene,scene", o.scenePath, "glTF 2.0 scene (.gltf or .glb); default: the built-in Cornell box")
         ->group(scene)
         ->check(CLI::ExistingFile);
     app.add_option("--scene-index", o.sceneIndex, "glTF scene to render (default: the file's default scene)")

@@ -6,6 +6,7 @@
 #include "app/version.h"
 #include "engine/passes/test_pattern_pass.h"
 #include "engine/render/preview_renderer.h"
+#include "engine/render/scene_fit.h"
 #include "engine/scene/gltf_loader.h"
 #include "engine/scene/scene_stats.h"
 #include "engine/stats/report_json.h"
@@ -105,12 +106,9 @@ RenderResult runRenderJob(const Context& ctx, const CliOptions& options) {
                              "not sampled yet\n", scene.environment.equirectMap->string().c_str());
     if (options.sceneStats && !options.quiet) std::printf("%s\n", scene::formatLoadStats(scene).c_str());
 
-    // Refused up front rather than failing halfway through the build with an allocation error.
-    uint64_t needed = scene::sceneGpuBytes(scene) + static_cast<uint64_t>(options.width) * options.height * 64;
-    uint64_t available = ctx.info().deviceLocalBytes();
-    if (available > 0 && needed > available)
-        throw std::runtime_error("the scene needs about " + scene::humanBytes(needed) + " of device memory, but " +
-                                 ctx.info().name + " has " + scene::humanBytes(available));
+    uint64_t frameBytes = static_cast<uint64_t>(options.width) * options.height * 64;  // rays, hits, image
+    if (std::string problem = sceneFitProblem(scene, frameBytes, ctx.info()); !problem.empty())
+        throw std::runtime_error(problem);
 
     BuildOptions bvhOptions = buildOptionsFrom(options);
     PreviewRenderer renderer(ctx, bvhOptions);
