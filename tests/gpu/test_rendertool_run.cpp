@@ -1,7 +1,6 @@
 // End to end through the rendertool binary: a real render to EXR with metadata and JSON timings under the
 // validation layer, and the no-device error.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <array>
@@ -12,22 +11,13 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/io/exr_image.h"
+#include "tests/support/run_command.h"
 
+namespace rt {
 namespace {
 
-struct RunResult {
-    int exitCode;
-    std::string output;
-};
-
-RunResult run(const std::string& prefix, const std::string& args) {
-    std::string command = prefix + " " + std::string(RT_RENDERTOOL_EXE) + " " + args + " 2>&1";
-    FILE* pipe = popen(command.c_str(), "r");
-    std::string output;
-    std::array<char, 4096> buffer;
-    while (size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe)) output.append(buffer.data(), n);
-    int status = pclose(pipe);
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+test::RunResult run(const std::string& environment, const std::string& args) {
+    return test::runRendertool(args, environment);
 }
 
 std::filesystem::path tempDir(const char* tag) {
@@ -47,8 +37,8 @@ TEST(RendertoolRun, RendersTheDefaultJobWithMetadataAndTimings) {
     EXPECT_EQ(r.output.find("validation:"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("frame/"), std::string::npos) << "stage table printed:\n" << r.output;
 
-    rt::ExrMetadata meta;
-    rt::RgbaImage image = rt::readExr(exr, &meta);
+    ExrMetadata meta;
+    RgbaImage image = readExr(exr, &meta);
     EXPECT_EQ(image.width, 40);
     EXPECT_EQ(image.height, 24);
     std::map<std::string, std::string> attributes(meta.begin(), meta.end());
@@ -91,8 +81,8 @@ TEST(RendertoolRun, SameSeedGivesTheSameImage) {
     ASSERT_EQ(run("", common + "--seed 5 -o " + (dir / "a.exr").string()).exitCode, 0);
     ASSERT_EQ(run("", common + "--seed 5 -o " + (dir / "b.exr").string()).exitCode, 0);
     ASSERT_EQ(run("", common + "--seed 6 -o " + (dir / "c.exr").string()).exitCode, 0);
-    EXPECT_EQ(rt::readExr(dir / "a.exr").rgba, rt::readExr(dir / "b.exr").rgba);
-    EXPECT_NE(rt::readExr(dir / "a.exr").rgba, rt::readExr(dir / "c.exr").rgba);
+    EXPECT_EQ(readExr(dir / "a.exr").rgba, readExr(dir / "b.exr").rgba);
+    EXPECT_NE(readExr(dir / "a.exr").rgba, readExr(dir / "c.exr").rgba);
     std::filesystem::remove_all(dir);
 }
 
@@ -100,13 +90,13 @@ TEST(RendertoolRun, TestPatternAndBothBuildersRender) {
     auto dir = tempDir("modes");
     std::string common = "-q --no-pipeline-cache --width 24 --height 16 --spp 1 ";
     EXPECT_EQ(run("", common + "--test-pattern -o " + (dir / "t.exr").string()).exitCode, 0);
-    EXPECT_EQ(rt::readExr(dir / "t.exr").width, 24);
+    EXPECT_EQ(readExr(dir / "t.exr").width, 24);
     auto karras = run("", common + "--bvh karras -o " + (dir / "k.exr").string());
     auto split = run("", common + "--bvh split-list --morton-bits 63 -o " + (dir / "s.exr").string());
     ASSERT_EQ(karras.exitCode, 0) << karras.output;
     ASSERT_EQ(split.exitCode, 0) << split.output;
     // Both builders make a tree over the same triangles, so the primary hits and the image agree.
-    EXPECT_EQ(rt::readExr(dir / "k.exr").rgba, rt::readExr(dir / "s.exr").rgba);
+    EXPECT_EQ(readExr(dir / "k.exr").rgba, readExr(dir / "s.exr").rgba);
     auto badScene = dir / "bad.gltf";
     std::ofstream(badScene) << "{ not json";
     auto r = run("", common + badScene.string() + " -o " + (dir / "b.exr").string());
@@ -127,3 +117,4 @@ TEST(RendertoolRun, NoVulkanDriverIsOneSentenceWithTheFix) {
 }
 
 }  // namespace
+}  // namespace rt

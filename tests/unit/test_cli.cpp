@@ -1,29 +1,17 @@
 // The rendertool binary's command-line contract: one clear line and a non-zero exit for every bad option,
 // rejected before any GPU work, and no output file left behind.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <string>
 
+#include "tests/support/run_command.h"
+
 namespace {
 
-struct RunResult {
-    int exitCode;
-    std::string output;  // stdout and stderr together
-};
-
-RunResult runRendertool(const std::string& args) {
-    std::string command = std::string(RT_RENDERTOOL_EXE) + " " + args + " 2>&1";
-    FILE* pipe = popen(command.c_str(), "r");
-    std::string output;
-    std::array<char, 4096> buffer;
-    while (size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe)) output.append(buffer.data(), n);
-    int status = pclose(pipe);
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
+using rt::test::runRendertool;
 
 size_t lineCount(const std::string& s) {
     size_t n = 0;
