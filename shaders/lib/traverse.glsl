@@ -23,6 +23,10 @@
 //   step-leaves                                     6.91            1.14          2.37          2.28
 // A 4-wide copy of the tree (grandchildren per node, 8 texels, sorted children, block stack) halved the
 // node visits but ran at 0.50-1.02x of this loop (docs/trace.md, "A 4-wide node copy"): not kept.
+// Any-hit rays take the children in stored order instead of nearer first (round 3, docs/trace.md): shadow
+// rays 1.06-1.38x (paired medians), dragon shadow nodes/ray 48.1 -> 44.3. Measured and not kept: negDir and
+// the slab bias recomputed from invDir (fewer live registers, ~0.95x), one atomicExchange for the shared
+// stack's push and pop (0.7-1.1x), a per-lane break for any-hit (dragon shadow 0.6x), 3 queue slots (mixed).
 // Speculative traversal keeps lanes that already hold leaves stepping through nodes until every lane
 // holds one; the triangle loop then runs with more lanes active (leaf-loop utilization 20% -> 40% on
 // diffuse rays), and on lavapipe a loop iteration costs the same however few lanes are active.
@@ -154,7 +158,7 @@ bool traceTriangleStep(inout TraceState s, TraceRay r, inout TraceCounters c) {
     return hit;
 }
 
-void traceNodeStep(inout TraceState s, TraceRay r, inout TraceCounters c) {
+void traceNodeStep(inout TraceState s, TraceRay r, const bool anyHit, inout TraceCounters c) {
     int base = int(s.node * kTraceTexelsPerNode);
     vec4 lmin = texelFetch(traceNodes, base);
     vec4 lmax = texelFetch(traceNodes, base + 1);
@@ -167,7 +171,8 @@ void traceNodeStep(inout TraceState s, TraceRay r, inout TraceCounters c) {
     bool hitR = tr != kTraceMissed;
     uint idxL = floatBitsToUint(lmin.w), cntL = floatBitsToUint(lmax.w);
     uint idxR = floatBitsToUint(rmin.w), cntR = floatBitsToUint(rmax.w);
-    bool leftFirst = tl <= tr;
+    // Any-hit rays stop at the first occluder wherever it is: no ordering (saves the compare and selects).
+    bool leftFirst = anyHit || tl <= tr;
     // Leaf children go to the queue, nearer first.
     bool leafL = hitL && cntL != 0u, leafR = hitR && cntR != 0u;
     traceQueuePush(s, leftFirst ? leafL : leafR, leftFirst ? uvec2(idxL, cntL) : uvec2(idxR, cntR),
@@ -228,7 +233,7 @@ Hit traceRay(Ray ray, uint root, const bool anyHit, inout TraceCounters c, out b
                 }
             } else {
                 traceCountIteration(c, /* leafLoop = */ false);
-                traceNodeStep(s, r, c);
+                traceNodeStep(s, r, anyHit, c);
             }
         }
     } else {
@@ -237,14 +242,14 @@ Hit traceRay(Ray ray, uint root, const bool anyHit, inout TraceCounters c, out b
                 // One node step, then the leaves it found.
                 if (s.node != kTraceDone) {
                     traceCountIteration(c, false);
-                    traceNodeStep(s, r, c);
+                    traceNodeStep(s, r, anyHit, c);
                 }
             } else {
                 // While-while: step until this lane holds a leaf. Speculative: until every lane still
                 // stepping holds one, as long as the queue has room for another step's two leaves.
                 while (s.node != kTraceDone && s.queueLen + 2u <= kTraceQueueSlots) {
                     traceCountIteration(c, false);
-                    traceNodeStep(s, r, c);
+                    traceNodeStep(s, r, anyHit, c);
                     if (kTraceLoop == kTraceLoopSpeculative && subgroupAll(s.queueLen > 0u)) break;
                 }
             }
