@@ -96,6 +96,14 @@ struct Packet<16> {
     }
 };
 
+// Our ray as Embree's single ray: same origin, direction, tMin and tMax; time 0, all masks on.
+RTCRay embreeRay(const gpu::Ray& r) {
+    return RTCRay{r.originTMin.x,    r.originTMin.y,    r.originTMin.z,
+                  r.originTMin.w,    r.directionTMax.x, r.directionTMax.y,
+                  r.directionTMax.z, 0.0f,              r.directionTMax.w,
+                  0xFFFFFFFFu,       0,                 0};
+}
+
 template <class R>
 void setRay(R& r, int k, const gpu::Ray& ray) {
     r.org_x[k] = ray.originTMin.x, r.org_y[k] = ray.originTMin.y, r.org_z[k] = ray.originTMin.z;
@@ -138,18 +146,7 @@ public:
         for (size_t i = begin; i < end; ++i) {
             RTCRayHit rh;
             const gpu::Ray& r = rays[i];
-            rh.ray = {r.originTMin.x,
-                      r.originTMin.y,
-                      r.originTMin.z,
-                      r.originTMin.w,
-                      r.directionTMax.x,
-                      r.directionTMax.y,
-                      r.directionTMax.z,
-                      0.0f,
-                      r.directionTMax.w,
-                      0xFFFFFFFFu,
-                      0,
-                      0};
+            rh.ray = embreeRay(r);
             rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
             rtcIntersect1(scene_, &ctx, &rh);
             bool hit = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
@@ -163,18 +160,7 @@ public:
         rtcInitIntersectContext(&ctx);
         for (size_t i = begin; i < end; ++i) {
             const gpu::Ray& r = rays[i];
-            RTCRay ray{r.originTMin.x,
-                       r.originTMin.y,
-                       r.originTMin.z,
-                       r.originTMin.w,
-                       r.directionTMax.x,
-                       r.directionTMax.y,
-                       r.directionTMax.z,
-                       0.0f,
-                       r.directionTMax.w,
-                       0xFFFFFFFFu,
-                       0,
-                       0};
+            RTCRay ray = embreeRay(r);
             rtcOccluded1(scene_, &ctx, &ray);
             occluded[i] = ray.tfar < 0.0f ? 1u : 0u;  // Embree sets tfar = -inf for an occluded ray
         }
