@@ -1,12 +1,16 @@
 #pragma once
 // The triangle soup on the GPU as the BVH build and traversal read it: one vec4 per vertex (xyz = world
-// position, w = 1; vec4 rather than 3 floats so each vertex is one aligned 16-byte load) and three uint
-// vertex indices per triangle.
+// position, w = 1) and one uvec4 per triangle (xyz = vertex indices, w = 0), so that each is one aligned
+// 16-byte read. Both buffers are also bound as texel buffers (`texels`, shaders/lib/geometry_texels.glsl),
+// which is how the BVH build passes read them: on llvmpipe a 16-byte texelFetch costs what one 4-byte
+// buffer load does (every component of a buffer load is its own loop over the lanes).
 #include <cstdint>
 #include <glm/glm.hpp>
 #include <span>
+#include <vector>
 
 #include "engine/vk/buffer.h"
+#include "engine/vk/descriptors.h"
 
 namespace rt {
 
@@ -15,9 +19,14 @@ namespace scene {
 struct Scene;
 }
 
+// The set layout of GpuSceneGeometry::texels: binding 0 positions (RGBA32F), 1 triangles (RGBA32UI).
+std::vector<BindingDesc> geometryTexelBindings();
+
 struct GpuSceneGeometry {
-    Buffer positions;  // vertexCount vec4
-    Buffer triangles;  // triangleCount * 3 uint
+    Buffer positions;  // max(vertexCount, 1) vec4
+    Buffer triangles;  // max(triangleCount, 1) uvec4
+    TexelBufferView positionTexels, triangleTexels;
+    BindingSet texels;  // bind at set 0 of the passes that include lib/geometry_texels.glsl
     uint32_t vertexCount = 0;
     uint32_t triangleCount = 0;
 

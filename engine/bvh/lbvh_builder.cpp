@@ -29,7 +29,7 @@ struct LbvhBuilder::Impl {
         if (o.builder == BuilderKind::SplitList) {
             splitList.emplace(c, o.mortonBits);
             layout.emplace(c);
-            boxes.emplace(c);
+            boxes.emplace(c, o.mortonBits);
         } else {
             root.emplace(c, o.mortonBits);
             bottomUp.emplace(c, o.mortonBits, /* collapse = */ o.maxLeafSize > 1);
@@ -57,7 +57,7 @@ struct LbvhBuilder::Impl {
     uint32_t capacity = 0;
     bool reserved = false;
     uint32_t triangleCount = 0;  // of the last recorded build
-    Buffer header, primBoxes, centroids;
+    Buffer header;
     Buffer keys, primIds, keysAlt, primIdsAlt, sortScratch;
     Buffer buildNodes, leafParents, visitCounts, siblingBounds;
     Buffer nodes, parents;
@@ -65,10 +65,9 @@ struct LbvhBuilder::Impl {
     Buffer treeNodes, treeParents, ranges, keep, newIds, scanScratch;
 
     std::vector<Buffer*> all() {
-        return {&header,      &primBoxes,     &centroids,   &keys,       &primIds,
-                &keysAlt,     &primIdsAlt,    &sortScratch, &buildNodes, &leafParents,
-                &visitCounts, &siblingBounds, &nodes,       &parents,    &treeNodes,
-                &treeParents, &ranges,        &keep,        &newIds,     &scanScratch};
+        return {&header,      &keys,        &primIds,       &keysAlt, &primIdsAlt, &sortScratch, &buildNodes,
+                &leafParents, &visitCounts, &siblingBounds, &nodes,   &parents,    &treeNodes,   &treeParents,
+                &ranges,      &keep,        &newIds,        &scanScratch};
     }
 };
 
@@ -87,12 +86,13 @@ void LbvhBuilder::reserve(uint32_t triangleCount) {
                                     std::to_string(triangleCount));
     const uint64_t n = std::max(triangleCount, 1u);
     const uint64_t inner = std::max<uint64_t>(n - 1, 1);
-    const uint64_t keyBytes = options_.mortonBits == 30 ? 4 : 8;
+    const uint64_t keyBytes = 8;  // 30-bit codes share their word with the triangle id
+    const bool sortIds = options_.mortonBits == 63;  // 30-bit keys carry their ids
     const uint64_t deviceBytes = m.ctx.info().deviceLocalBytes();
     const bool split = options_.builder == BuilderKind::SplitList;
-    // Per triangle: box, centroid, keys and ids twice, (split list) leaf parents; per inner node: (split
-    // list) build node or (karras) sibling bounds, visit word, node, parent.
-    uint64_t need = 48 + n * (32 + 16 + 2 * keyBytes + 8 + (split ? 4 : 0)) +
+    // Per triangle: keys twice, ids (twice when they are the sort's values), (split list) leaf parents; per
+    // inner node: (split list) build node or (karras) sibling bounds, visit word, node, parent.
+    uint64_t need = 48 + n * (2 * keyBytes + (sortIds ? 8 : 4) + (split ? 4 : 0)) +
                     inner * ((split ? 24 : 16) + 4 + 64 + 4) +
                     (options_.maxLeafSize > 1 ? inner * (64 + 4 + 8 + 4 + 4) : 0) +
                     m.sort.scratchBytes(static_cast<uint32_t>(n));
@@ -107,12 +107,10 @@ void LbvhBuilder::reserve(uint32_t triangleCount) {
     const Context& ctx = m.ctx;
     const auto local = MemoryUsage::DeviceLocal;
     m.header = Buffer(ctx, sizeof(gpu::BvhBuildHeader), local, "bvh/header");
-    m.primBoxes = Buffer(ctx, n * sizeof(gpu::BvhBox), local, "bvh/prim-boxes");
-    m.centroids = Buffer(ctx, n * 16, local, "bvh/centroids");
     m.keys = Buffer(ctx, n * keyBytes, local, "bvh/keys");
     m.primIds = Buffer(ctx, n * 4, local, "bvh/prim-ids");
     m.keysAlt = Buffer(ctx, n * keyBytes, local, "bvh/keys-alt");
-    m.primIdsAlt = Buffer(ctx, n * 4, local, "bvh/prim-ids-alt");
+    if (sortIds) m.primIdsAlt = Buffer(ctx, n * 4, local, "bvh/prim-ids-alt");
     m.sortScratch = Buffer(ctx, std::max<uint64_t>(m.sort.scratchBytes(static_cast<uint32_t>(n)), 16), local,
                            "bvh/sort-scratch");
     if (split) {
@@ -140,15 +138,11 @@ void LbvhBuilder::reserve(uint32_t triangleCount) {
 }
 
 void LbvhBuilder::record(CommandRecorder& rec, const GpuSceneGeometry& geometry) {
-    record(rec, geometry.positions.address(), geometry.triangles.address(), geometry.triangleCount);
-}
-
-void LbvhBuilder::record(CommandRecorder& rec, VkDeviceAddress positions, VkDeviceAddress triangles,
-                         uint32_t triangleCount) {
-    reserve(triangleCount);
+    const uint32_t n = geometry.triangleCount;
+    reserve(n);
     Impl& m = *impl_;
-    m.triangleCount = triangleCount;
-    const uint32_t n = triangleCount;
+    m.triangleCount = n;
+    const VkDescriptorSet texels = geometry.texels.set();
     auto bvhScope = rec.scope("bvh");
     {
         auto scope = rec.scope("bounds");
@@ -156,41 +150,45 @@ void LbvhBuilder::record(CommandRecorder& rec, VkDeviceAddress positions, VkDevi
         rec.fill(m.header, 0xFFFFFFFFu, offsetof(gpu::BvhBuildHeader, sceneMinKey), 16);
         rec.fill(m.header, 0u, offsetof(gpu::BvhBuildHeader, sceneMaxKey), 32);  // and the root fields
         rec.barrier();
-        m.bounds.record(
-            rec, gpu::BvhBoundsPush{positions, triangles, m.primBoxes.address(), m.centroids.address(),
-                                    m.header.address(), n,
-                                    options_.centroid == CentroidKind::BBox ? gpu::kBvhCentroidBBox
-                                                                            : gpu::kBvhCentroidBarycenter});
+        m.bounds.record(rec, gpu::BvhBoundsPush{m.header.address(), n, 0}, texels);
         rec.barrier();
     }
     {
         auto scope = rec.scope("morton");
-        m.morton.record(rec, gpu::BvhMortonPush{m.centroids.address(), m.header.address(), m.keys.address(),
-                                                m.primIds.address(), n, 0});
+        m.morton.record(rec,
+                        gpu::BvhMortonPush{m.header.address(), m.keys.address(), m.primIds.address(), n,
+                                           options_.centroid == CentroidKind::BBox ? gpu::kBvhCentroidBBox
+                                                                                   : gpu::kBvhCentroidBarycenter},
+                        texels);
         rec.barrier();
     }
     // RadixSort opens its own "sort" scope, so the stage reads bvh/sort. The codes' bits above mortonBits
-    // are 0 and need no pass: 4 passes for 30-bit codes, 8 for 63-bit ones, both ending in keys/primIds.
-    RadixSortResult sorted =
-        m.sort.record(rec,
-                      RadixSortBuffers{DeviceSpan(m.keys), DeviceSpan(m.primIds), DeviceSpan(m.keysAlt),
-                                       DeviceSpan(m.primIdsAlt)},
-                      options_.mortonBits == 30 ? KeyWidth::Bits32 : KeyWidth::Bits64, options_.mortonBits,
-                      ElementCount::fromHost(n), DeviceSpan(m.sortScratch));
+    // are 0 and need no pass: 4 passes for 30-bit codes (keys only: the ids ride in the high words), 8 for
+    // 63-bit ones (ids as values), both ending in keys/primIds.
+    RadixSortBuffers buffers{DeviceSpan(m.keys), DeviceSpan(), DeviceSpan(m.keysAlt), DeviceSpan()};
+    if (options_.mortonBits == 63) {
+        buffers.values = DeviceSpan(m.primIds);
+        buffers.valuesAlt = DeviceSpan(m.primIdsAlt);
+    }
+    RadixSortResult sorted = m.sort.record(rec, buffers, KeyWidth::Bits64, options_.mortonBits,
+                                           ElementCount::fromHost(n), DeviceSpan(m.sortScratch));
     if (sorted.inAlternate) throw std::logic_error("LbvhBuilder expects the sorted codes back in bvh/keys");
-    recordTree(rec, n);
+    recordTree(rec, texels, n);
 }
 
-void LbvhBuilder::recordFromSortedCodes(CommandRecorder& rec, uint32_t triangleCount) {
+void LbvhBuilder::recordFromSortedCodes(CommandRecorder& rec, const GpuSceneGeometry& geometry,
+                                        uint32_t triangleCount) {
     Impl& m = *impl_;
     if (!m.reserved || triangleCount > m.capacity)
         throw std::logic_error("LbvhBuilder::recordFromSortedCodes: reserve() the triangle count first");
+    if (geometry.triangleCount < triangleCount)
+        throw std::logic_error("LbvhBuilder::recordFromSortedCodes: the geometry has fewer triangles");
     m.triangleCount = triangleCount;
     auto bvhScope = rec.scope("bvh");
-    recordTree(rec, triangleCount);
+    recordTree(rec, geometry.texels.set(), triangleCount);
 }
 
-void LbvhBuilder::recordTree(CommandRecorder& rec, uint32_t n) {
+void LbvhBuilder::recordTree(CommandRecorder& rec, VkDescriptorSet texels, uint32_t n) {
     Impl& m = *impl_;
     const bool collapse = options_.maxLeafSize > 1 && n >= 2;
     // With --max-leaf-size > 1, the tree is built into treeNodes/treeParents and bvh/collapse writes the
@@ -209,16 +207,20 @@ void LbvhBuilder::recordTree(CommandRecorder& rec, uint32_t n) {
             auto scope = rec.scope("hierarchy");
             if (n >= 2) rec.fill(m.visitCounts, 0u, 0, uint64_t(n - 1) * 4);
             fillNodeCount();
-            m.root->record(rec, gpu::BvhRootPush{m.keys.address(), m.primBoxes.address(), m.nodes.address(),
-                                                 treeParents.address(), m.header.address(), n, 0});
+            m.root->record(rec,
+                           gpu::BvhRootPush{m.keys.address(), m.primIds.address(), m.nodes.address(),
+                                            treeParents.address(), m.header.address(), n, 0},
+                           texels);
             rec.barrier();
             if (n >= 2) {
                 m.bottomUp->record(
-                    rec, gpu::BvhBottomUpPush{m.keys.address(), m.primBoxes.address(), m.primIds.address(),
-                                              treeNodes.address(), treeParents.address(),
-                                              m.visitCounts.address(), m.siblingBounds.address(),
-                                              m.header.address(), collapse ? m.ranges.address() : 0,
-                                              collapse ? m.keep.address() : 0, n, options_.maxLeafSize});
+                    rec,
+                    gpu::BvhBottomUpPush{m.keys.address(), m.primIds.address(), treeNodes.address(),
+                                         treeParents.address(), m.visitCounts.address(),
+                                         m.siblingBounds.address(), m.header.address(),
+                                         collapse ? m.ranges.address() : 0, collapse ? m.keep.address() : 0, n,
+                                         options_.maxLeafSize},
+                    texels);
                 rec.barrier();
             }
         }
@@ -236,10 +238,12 @@ void LbvhBuilder::recordTree(CommandRecorder& rec, uint32_t n) {
             // The traversal layout's node ids and parent links.
             auto scope = rec.scope("layout");
             m.layout->record(
-                rec, gpu::BvhLayoutPush{m.buildNodes.address(), m.header.address(), m.primBoxes.address(),
-                                        m.nodes.address(), treeParents.address(), m.leafParents.address(),
-                                        collapse ? m.ranges.address() : 0, collapse ? m.keep.address() : 0, n,
-                                        collapse ? options_.maxLeafSize : 1});
+                rec,
+                gpu::BvhLayoutPush{m.buildNodes.address(), m.header.address(), m.primIds.address(),
+                                   m.nodes.address(), treeParents.address(), m.leafParents.address(),
+                                   collapse ? m.ranges.address() : 0, collapse ? m.keep.address() : 0, n,
+                                   collapse ? options_.maxLeafSize : 1},
+                texels);
             if (n >= 2) rec.fill(m.visitCounts, 0u, 0, uint64_t(n - 1) * 4);
             fillNodeCount();
             rec.barrier();
@@ -248,9 +252,11 @@ void LbvhBuilder::recordTree(CommandRecorder& rec, uint32_t n) {
             auto scope = rec.scope("boxes");
             if (n >= 2) {
                 m.boxes->record(
-                    rec, gpu::BvhBoxesPush{m.primBoxes.address(), m.primIds.address(), treeParents.address(),
-                                           m.leafParents.address(), treeNodes.address(),
-                                           m.visitCounts.address(), m.header.address(), n, 0});
+                    rec,
+                    gpu::BvhBoxesPush{m.keys.address(), m.primIds.address(), treeParents.address(),
+                                      m.leafParents.address(), treeNodes.address(), m.visitCounts.address(),
+                                      m.header.address(), n, 0},
+                    texels);
                 rec.barrier();
             }
         }
@@ -312,12 +318,6 @@ uint64_t LbvhBuilder::bvhBytes() const {
     return uint64_t(b.nodeCount) * sizeof(gpu::BvhNode) + uint64_t(b.triangleCount) * 4;
 }
 
-Buffer& LbvhBuilder::primBoxes() const {
-    return impl_->primBoxes;
-}
-Buffer& LbvhBuilder::centroids() const {
-    return impl_->centroids;
-}
 Buffer& LbvhBuilder::sortedKeys() const {
     return impl_->keys;
 }

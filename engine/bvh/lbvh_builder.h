@@ -47,14 +47,13 @@ public:
     // Sizes every buffer for up to triangleCount triangles (record() calls it; growing reallocates).
     void reserve(uint32_t triangleCount);
 
+    // The passes read the triangles through geometry.texels; `geometry` must outlive the submit.
     void record(CommandRecorder& rec, const GpuSceneGeometry& geometry);
-    // positions: one vec4 per vertex (xyz used); triangles: three uint vertex indices per triangle.
-    void record(CommandRecorder& rec, VkDeviceAddress positions, VkDeviceAddress triangles,
-                uint32_t triangleCount);
-    // Stages 4 and 5 only (bvh/hierarchy, bvh/layout, bvh/boxes), from sorted codes and triangle ids the
-    // caller has put into sortedKeys() and sortedPrimIds() and boxes in primBoxes(): lets tests feed
-    // hand-made codes (duplicates, all equal) to both hierarchy builders. Call reserve() first.
-    void recordFromSortedCodes(CommandRecorder& rec, uint32_t triangleCount);
+    // Stages 4 and 5 only (bvh/hierarchy, bvh/layout, bvh/boxes), from sorted keys the caller has put into
+    // sortedKeys() (and for 63-bit codes the triangle ids into sortedPrimIds()); the leaves' boxes are those
+    // of `geometry`'s triangles. Lets tests feed hand-made codes (duplicates, all equal) to both hierarchy
+    // builders. Call reserve() first.
+    void recordFromSortedCodes(CommandRecorder& rec, const GpuSceneGeometry& geometry, uint32_t triangleCount);
 
     Bvh bvh() const;
     // The result on the host (after the submit), for validation, SAH cost and the CPU ray test.
@@ -67,15 +66,17 @@ public:
     uint64_t bvhBytes() const;
 
     // Intermediates, for tests and the bench (writable for recordFromSortedCodes).
-    Buffer& primBoxes() const;      // gpu::BvhBox per triangle
-    Buffer& centroids() const;      // vec4 per triangle
-    Buffer& sortedKeys() const;     // uint (30-bit) or uint64 (63-bit) codes, ascending
-    Buffer& sortedPrimIds() const;  // triangle id of each sorted code (= Bvh::primIndices)
+    // uint64 per triangle, ascending: 30-bit codes as code | triangle id << 32 (a keys-only sort), 63-bit
+    // codes alone.
+    Buffer& sortedKeys() const;
+    // The triangle id of each sorted code (= Bvh::primIndices): the sort's values for 63-bit codes; for
+    // 30-bit ones the hierarchy passes write it from the keys.
+    Buffer& sortedPrimIds() const;
     Buffer& header() const;         // gpu::BvhBuildHeader
 
 private:
     // bvh/hierarchy, bvh/layout, bvh/boxes and (maxLeafSize > 1) bvh/collapse.
-    void recordTree(CommandRecorder& rec, uint32_t triangleCount);
+    void recordTree(CommandRecorder& rec, VkDescriptorSet geometry, uint32_t triangleCount);
 
     struct Impl;
     BuildOptions options_;

@@ -1,5 +1,6 @@
 #include "engine/passes/lbvh_bottom_up_pass.h"
 
+#include "engine/bvh/gpu_scene_geometry.h"
 #include "engine/vk/command_recorder.h"
 #include "engine/vk/context.h"
 
@@ -14,13 +15,16 @@ uint32_t divergentBarriers(const Context& ctx) {
 }  // namespace
 
 LbvhBottomUpPass::LbvhBottomUpPass(const Context& ctx, uint32_t mortonBits, bool collapse)
-    : pipeline_(ctx, PipelineDesc{"bvh/lbvh_bottom_up",
+    : geometryLayout_(ctx, geometryTexelBindings(), "lbvh_bottom_up_pass/geometry-layout"),
+      pipeline_(ctx, PipelineDesc{"bvh/lbvh_bottom_up",
                                   gpu::kBvhWorkgroupSize,
                                   sizeof(gpu::BvhBottomUpPush),
-                                  {mortonBits, divergentBarriers(ctx), collapse ? 1u : 0u}}) {}
+                                  {mortonBits, divergentBarriers(ctx), collapse ? 1u : 0u},
+                                  {geometryLayout_.layout()}}) {}
 
-void LbvhBottomUpPass::record(CommandRecorder& rec, const gpu::BvhBottomUpPush& push) const {
+void LbvhBottomUpPass::record(CommandRecorder& rec, const gpu::BvhBottomUpPush& push, VkDescriptorSet geometry) const {
     rec.bind(pipeline_);
+    rec.bindSet(geometry);
     rec.push(push);
     rec.dispatchThreads(push.primCount);
 }

@@ -1,5 +1,6 @@
 #include "engine/passes/lbvh_boxes_pass.h"
 
+#include "engine/bvh/gpu_scene_geometry.h"
 #include "engine/vk/command_recorder.h"
 #include "engine/vk/context.h"
 
@@ -13,14 +14,17 @@ uint32_t divergentBarriers(const Context& ctx) {
 
 }  // namespace
 
-LbvhBoxesPass::LbvhBoxesPass(const Context& ctx)
-    : pipeline_(ctx, PipelineDesc{"bvh/lbvh_boxes",
+LbvhBoxesPass::LbvhBoxesPass(const Context& ctx, uint32_t mortonBits)
+    : geometryLayout_(ctx, geometryTexelBindings(), "lbvh_boxes_pass/geometry-layout"),
+      pipeline_(ctx, PipelineDesc{"bvh/lbvh_boxes",
                                   gpu::kBvhWorkgroupSize,
                                   sizeof(gpu::BvhBoxesPush),
-                                  {divergentBarriers(ctx)}}) {}
+                                  {mortonBits, divergentBarriers(ctx)},
+                                  {geometryLayout_.layout()}}) {}
 
-void LbvhBoxesPass::record(CommandRecorder& rec, const gpu::BvhBoxesPush& push) const {
+void LbvhBoxesPass::record(CommandRecorder& rec, const gpu::BvhBoxesPush& push, VkDescriptorSet geometry) const {
     rec.bind(pipeline_);
+    rec.bindSet(geometry);
     rec.push(push);
     rec.dispatchThreads(push.primCount);
 }

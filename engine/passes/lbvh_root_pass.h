@@ -3,6 +3,7 @@
 // whole (shaders/bvh/lbvh_root.comp).
 #include <cstdint>
 
+#include "engine/vk/descriptors.h"
 #include "engine/vk/pipeline.h"
 #include "shaders/shared/bvh_build.h"
 
@@ -16,9 +17,11 @@ public:
     LbvhRootPass(const Context& ctx, uint32_t mortonBits);
     // Binds, pushes and dispatches one invocation; the caller owns the buffers, the barriers and the
     // timing scope.
-    void record(CommandRecorder& rec, const gpu::BvhRootPush& push) const;
+    // `geometry` is a GpuSceneGeometry::texels set (engine/bvh/gpu_scene_geometry.h).
+    void record(CommandRecorder& rec, const gpu::BvhRootPush& push, VkDescriptorSet geometry) const;
 
 private:
+    BindingSet geometryLayout_;  // only its layout: any GpuSceneGeometry::texels set matches it
     ComputePipeline pipeline_;
 };
 

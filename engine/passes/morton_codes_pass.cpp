@@ -1,16 +1,20 @@
 #include "engine/passes/morton_codes_pass.h"
 
+#include "engine/bvh/gpu_scene_geometry.h"
 #include "engine/vk/command_recorder.h"
 
 namespace rt {
 
 MortonCodesPass::MortonCodesPass(const Context& ctx, uint32_t mortonBits)
-    : pipeline_(ctx,
+    : geometryLayout_(ctx, geometryTexelBindings(), "morton_codes_pass/geometry-layout"),
+      pipeline_(ctx,
                 PipelineDesc{
-                    "bvh/morton_codes", gpu::kBvhWorkgroupSize, sizeof(gpu::BvhMortonPush), {mortonBits}}) {}
+                    "bvh/morton_codes", gpu::kBvhWorkgroupSize, sizeof(gpu::BvhMortonPush), {mortonBits},
+                    {geometryLayout_.layout()}}) {}
 
-void MortonCodesPass::record(CommandRecorder& rec, const gpu::BvhMortonPush& push) const {
+void MortonCodesPass::record(CommandRecorder& rec, const gpu::BvhMortonPush& push, VkDescriptorSet geometry) const {
     rec.bind(pipeline_);
+    rec.bindSet(geometry);
     rec.push(push);
     rec.dispatchThreads(push.primCount);
 }

@@ -43,8 +43,13 @@ RadixSort::RadixSort(const Context& ctx, const RadixSortOptions& options)
         std::vector<uint32_t> spec = {shape_.rows, words, shape_.matchWithShuffles ? 1u : 0u};
         histogram_[words - 1] = ComputePipeline(
             ctx, PipelineDesc{"prims/radix_histogram", shape_.workgroupSize(), sizeof(gpu::RadixPush), spec});
-        scatter_[words - 1] = ComputePipeline(
-            ctx, PipelineDesc{"prims/radix_scatter", shape_.workgroupSize(), sizeof(gpu::RadixPush), spec});
+        for (uint32_t withValues = 0; withValues <= 1; ++withValues) {
+            std::vector<uint32_t> scatterSpec = spec;
+            scatterSpec.push_back(withValues);
+            scatter_[words - 1][withValues] = ComputePipeline(
+                ctx,
+                PipelineDesc{"prims/radix_scatter", shape_.workgroupSize(), sizeof(gpu::RadixPush), scatterSpec});
+        }
     }
 }
 
@@ -64,9 +69,10 @@ RadixSortResult RadixSort::record(CommandRecorder& rec, const RadixSortBuffers& 
     const uint32_t n = count.capacity();
     VkDeviceSize keyBytes = VkDeviceSize(n) * 4 * keyWords;
     requireSpan(buffers.keys, keyBytes, "RadixSort", "keys");
-    requireSpan(buffers.values, VkDeviceSize(n) * 4, "RadixSort", "values");
+    const bool keysOnly = buffers.values.empty() && buffers.valuesAlt.empty();
+    if (!keysOnly) requireSpan(buffers.values, VkDeviceSize(n) * 4, "RadixSort", "values");
     requireSpan(buffers.keysAlt, keyBytes, "RadixSort", "keysAlt");
-    requireSpan(buffers.valuesAlt, VkDeviceSize(n) * 4, "RadixSort", "valuesAlt");
+    if (!keysOnly) requireSpan(buffers.valuesAlt, VkDeviceSize(n) * 4, "RadixSort", "valuesAlt");
     requireSpan(scratch, scratchBytes(n), "RadixSort", "the scratch");
     if (width == KeyWidth::Bits64 && (buffers.keys.address % 8 != 0 || buffers.keysAlt.address % 8 != 0))
         throw std::logic_error("RadixSort: 64-bit keys must start at 8-byte aligned addresses");
@@ -102,7 +108,7 @@ RadixSortResult RadixSort::record(CommandRecorder& rec, const RadixSortBuffers& 
     }
 
     const ComputePipeline& histogramPipeline = histogram_[keyWords - 1];
-    const ComputePipeline& scatterPipeline = scatter_[keyWords - 1];
+    const ComputePipeline& scatterPipeline = scatter_[keyWords - 1][keysOnly ? 0 : 1];
     for (uint32_t pass = 0; pass < passes; ++pass) {
         bool fromAlt = pass % 2 == 1;
         gpu::RadixPush push{};

@@ -18,6 +18,8 @@ class Context;
 
 // The pairs and their ping-pong partners, each with room for count.capacity() elements. Pass p reads
 // (keys, values) when p is even and (keysAlt, valuesAlt) when odd, and writes the other pair.
+// values and valuesAlt may both be empty: a keys-only sort, for 64-bit keys that carry a 32-bit payload
+// above keyBits (8 bytes read and written per pair and pass instead of 4 + 4 read, 4 + 4 written).
 struct RadixSortBuffers {
     DeviceSpan keys;  // the input; holds the result when passCount(keyBits) is even
     DeviceSpan values;
@@ -66,7 +68,7 @@ private:
     prims_detail::SortShape shape_;
     ComputePipeline setup_;
     ComputePipeline histogram_[2];  // by key words - 1
-    ComputePipeline scatter_[2];
+    ComputePipeline scatter_[2][2];  // by key words - 1, then 1 with values
 };
 
 }  // namespace rt

@@ -14,8 +14,8 @@
 // height + 1 (leaves 0), so the root's height, the traversal stack bound, comes for free.
 // Loads and stores go through 64-bit words where two 32-bit fields sit side by side: llvmpipe executes
 // every component of a global access as its own loop over the lanes, so this halves those loops.
-// Contract: reads keys[n] (sorted), primBoxes, primIds, header.rootSplit (lbvh_root.comp); visitCounts[n - 1]
-// zeroed by the caller; writes every child slot of nodes[n - 1], parents[1 .. n - 2] (bvh_node.h ids; the
+// Contract: reads keys[n] (sorted), the geometry texels, for 63-bit codes primIds, header.rootSplit (lbvh_root.comp); visitCounts[n - 1]
+// zeroed by the caller; writes every child slot of nodes[n - 1], for 30-bit codes primIds[n] (from the keys), parents[1 .. n - 2] (bvh_node.h ids; the
 // root's is lbvh_root's), siblingBounds as scratch, header.treeHeight, and with spec constant 4 keep[n - 1]
 // and ranges[n - 1] for bvh/collapse. Runs only for n >= 2.
 #extension GL_GOOGLE_include_directive : require
@@ -23,6 +23,7 @@
 #include "shared/bvh_node.h"
 #include "lib/common.glsl"
 #include "lib/morton.glsl"
+#include "lib/geometry_texels.glsl"
 
 layout(push_constant, scalar) uniform Push { BvhBottomUpPush pc; };
 
@@ -70,13 +71,15 @@ void main() {
     Words32 parents = Words32(pc.parents);
 
     // The leaf: its box and the deltas just outside its range [k, k].
-    uint64_t code = mortonLoadKey(pc.keys, k);
+    uint64_t code;
+    uint prim = mortonLoadKeyAndPrimId(pc.keys, pc.primIds, k, code);
+    if (kMortonBits == 30u) UintArray(pc.primIds).v[k] = prim;  // the leaf order, for traversal
     uint64_t codeLeft = mortonLoadKey(pc.keys, max(k, 1u) - 1u);
     uint64_t codeRight = mortonLoadKey(pc.keys, min(k + 1u, n - 1u));
     int deltaLeft = k > 0u ? delta(codeLeft, code, k - 1u, k) : -1;
     int deltaRight = k + 1u < n ? delta(code, codeRight, k, k + 1u) : -1;
     vec3 lo, hi;
-    loadBox(pc.primBoxes, 4u * UintArray(pc.primIds).v[k], lo, hi);
+    geometryTriangleBox(prim, lo, hi);
     uint l = k, r = k;
     uint ref = k;     // the slot's index field: sorted position of a leaf, node id of an inner node
     uint count = 1u;  // the slot's count field: 1 for a leaf, 0 for an inner node

@@ -6,21 +6,24 @@
 // thread writes their union, with the node's own reference, into the slot of the node's parent. No thread
 // waits for another (work-groups make no forward-progress promise). The visit word carries the first
 // child's height + 1, so the root's height, the traversal stack bound, comes for free.
-// Contract: reads primBoxes, primIds, parents and leafParents (bvh/layout); visitCounts[n - 1] zeroed by
+// Contract: reads the sorted keys (for 63-bit codes also primIds), the geometry texels, parents and
+// leafParents (bvh/layout); for 30-bit codes writes primIds[n] from the keys; visitCounts[n - 1] zeroed by
 // the caller; writes every child slot of nodes[n - 1] and header.treeHeight. Runs only for n >= 2.
 #extension GL_GOOGLE_include_directive : require
 #include "shared/bvh_build.h"
 #include "shared/bvh_node.h"
 #include "lib/common.glsl"
+#include "lib/morton.glsl"
+#include "lib/geometry_texels.glsl"
 
 layout(push_constant, scalar) uniform Push { BvhBoxesPush pc; };
 
-// Specialization constant 2 (kBvhSpecDivergentBarriers): memoryBarrierBuffer() inside this divergent loop
+// Specialization constant 3 (kBvhSpecDivergentBarriers; 2 is the Morton width): memoryBarrierBuffer() inside this divergent loop
 // orders each slot write before the visit word that publishes it, as GPUs with incoherent caches need.
 // llvmpipe gets false: it lowers any memory barrier to a work-group control barrier, which in divergent
 // control flow silently drops the lanes that reach it (issue 5), and it needs none: its atomics are
 // sequentially consistent on the host CPU, whose stores are not reordered with them.
-layout(constant_id = 2) const bool kDivergentBarriers = true;
+layout(constant_id = 3) const bool kDivergentBarriers = true;
 
 // At most kMortonBits + 32 inner nodes on any root-to-leaf path (the common prefix of the augmented keys
 // grows by at least 1 per level, lib/morton.glsl); 128 bounds the loop without depending on it.
@@ -42,9 +45,11 @@ void main() {
     UintArray visits = UintArray(pc.visitCounts);
     UintArray parents = UintArray(pc.parents);
     uint parentRef = UintArray(pc.leafParents).v[k];
-    BvhBox leaf = BvhBoxArray(pc.primBoxes).v[UintArray(pc.primIds).v[k]];
-    vec3 lo = leaf.lo.xyz;
-    vec3 hi = leaf.hi.xyz;
+    uint64_t code;
+    uint prim = mortonLoadKeyAndPrimId(pc.keys, pc.primIds, k, code);
+    if (kMortonBits == 30u) UintArray(pc.primIds).v[k] = prim;  // the leaf order, for traversal
+    vec3 lo, hi;
+    geometryTriangleBox(prim, lo, hi);
     uint slot = slotOf(parentRef);
     slots.v[slot] = vec4(lo, uintBitsToFloat(k));
     slots.v[slot + 1u] = vec4(hi, uintBitsToFloat(1u));

@@ -8,13 +8,14 @@
 // relinks that node's leaf children. The trees of 0 and 1 triangles are written here whole. With
 // --max-leaf-size L > 1 it also marks the nodes that stay nodes (more than L triangles, or the root) and
 // records every node's range for bvh/collapse.
-// Contract: reads buildNodes, header.rootSplit, and for n < 2 primBoxes; writes parents[max(n - 1, 1)],
-// leafParents[n], for n < 2 nodes[0], and for L > 1 keep[n - 1] and ranges[n - 1].
+// Contract: reads buildNodes, header.rootSplit, and for n = 1 triangle 0 (geometry texels); writes parents[max(n - 1, 1)],
+// leafParents[n], for n < 2 nodes[0] (and primIds[0]), and for L > 1 keep[n - 1] and ranges[n - 1].
 #extension GL_GOOGLE_include_directive : require
 #include "shared/bvh_build.h"
 #include "shared/bvh_node.h"
 #include "lib/common.glsl"
 #include "lib/aabb.glsl"
+#include "lib/geometry_texels.glsl"
 
 layout(push_constant, scalar) uniform Push { BvhLayoutPush pc; };
 layout(buffer_reference, std430, buffer_reference_align = 8) buffer UVec2Array { uvec2 v[]; };
@@ -28,9 +29,11 @@ void main() {
         vec4 emptyHi = vec4(aabbEmptyMax(), uintBitsToFloat(0u));
         BvhNode root = BvhNode(emptyLo, emptyHi, emptyLo, emptyHi);
         if (n == 1u) {
-            BvhBox box = BvhBoxArray(pc.primBoxes).v[0];
-            root.leftMin = vec4(box.lo.xyz, uintBitsToFloat(0u));
-            root.leftMax = vec4(box.hi.xyz, uintBitsToFloat(1u));
+            vec3 lo, hi;
+            geometryTriangleBox(0u, lo, hi);
+            root.leftMin = vec4(lo, uintBitsToFloat(0u));
+            root.leftMax = vec4(hi, uintBitsToFloat(1u));
+            UintArray(pc.primIds).v[0] = 0u;  // nothing else writes it when 30-bit keys carry the ids
         }
         BvhNodeArray(pc.nodes).v[0] = root;
         UintArray(pc.parents).v[0] = kBvhInvalidIndex;

@@ -6,14 +6,15 @@
 // share every bit above it, so it is monotonic in the sorted order): a binary search. When all codes are
 // equal the index decides: the root splits at 2^msb(n - 1) - 1. Also writes the whole tree of 0 or 1
 // triangles, which has no inner node to build bottom-up.
-// Contract: one invocation; reads keys[n] (sorted) and for n = 1 primBoxes[0]; writes header.rootNode and
-// rootSplit, parents[0] = kBvhInvalidIndex, and for n < 2 nodes[0].
+// Contract: one invocation; reads keys[n] (sorted) and for n = 1 triangle 0 (geometry texels); writes header.rootNode
+// and rootSplit, parents[0] = kBvhInvalidIndex, and for n < 2 nodes[0] (and primIds[0]).
 #extension GL_GOOGLE_include_directive : require
 #include "shared/bvh_build.h"
 #include "shared/bvh_node.h"
 #include "lib/common.glsl"
 #include "lib/aabb.glsl"
 #include "lib/morton.glsl"
+#include "lib/geometry_texels.glsl"
 
 layout(push_constant, scalar) uniform Push { BvhRootPush pc; };
 
@@ -26,9 +27,11 @@ void main() {
         vec4 emptyHi = vec4(aabbEmptyMax(), uintBitsToFloat(0u));
         BvhNode root = BvhNode(emptyLo, emptyHi, emptyLo, emptyHi);
         if (n == 1u) {
-            BvhBox box = BvhBoxArray(pc.primBoxes).v[0];
-            root.leftMin = vec4(box.lo.xyz, uintBitsToFloat(0u));
-            root.leftMax = vec4(box.hi.xyz, uintBitsToFloat(1u));
+            vec3 lo, hi;
+            geometryTriangleBox(0u, lo, hi);
+            root.leftMin = vec4(lo, uintBitsToFloat(0u));
+            root.leftMax = vec4(hi, uintBitsToFloat(1u));
+            UintArray(pc.primIds).v[0] = 0u;  // nothing else writes it when 30-bit keys carry the ids
         }
         BvhNodeArray(pc.nodes).v[0] = root;
         return;

@@ -1,33 +1,41 @@
 #version 460
-// bvh/morton, step 2: the Morton code of each triangle's centre point on the 2^k lattice over the scene
-// box scaled to the unit cube (lib/morton.glsl has the seed's bit order), and the identity permutation
-// that the radix sort carries along as values.
-// Contract: reads centroids[primCount] and header's scene box (after bvh/bounds); writes keys[i] (uint for
-// 30-bit, uint64_t for 63-bit codes, spec constant 2) and primIds[i] = i.
+// bvh/morton, step 2: the Morton code of each triangle's centre point (the barycentre or the centre of its
+// box, the seed's two choices) on the 2^k lattice over the scene box scaled to the unit cube
+// (lib/morton.glsl has the seed's bit order), with the triangle id the sort carries along.
+// Key layout (lib/morton.glsl, mortonLoadKey): 30-bit codes travel as one uint64_t per triangle, code in
+// the low word and triangle id in the high one, so the sort is keys-only and reads and writes one 8-byte
+// word per pair; 63-bit codes fill their own uint64_t and the ids go to primIds as the sort's values.
+// Contract: reads the geometry texels and header's scene box (after bvh/bounds); writes keys[i], and for
+// 63-bit codes primIds[i] = i.
 #extension GL_GOOGLE_include_directive : require
 #include "shared/bvh_build.h"
 #include "lib/common.glsl"
 #include "lib/aabb.glsl"
 #include "lib/morton.glsl"
+#include "lib/geometry_texels.glsl"
 
 layout(push_constant, scalar) uniform Push { BvhMortonPush pc; };
 
 void main() {
     uint i = linearInvocationIndex();
     if (i >= pc.primCount) return;
-    // 64-bit loads: llvmpipe loops over the lanes once per component of a global load (see bounds.comp).
+    // 64-bit loads: llvmpipe loops over the lanes once per component of a global load.
     Uint64Array header = Uint64Array(pc.header);  // sceneMinKey at byte 0, sceneMaxKey at 16
     uvec4 minKey = uvec4(unpackUint2x32(header.v[0]), unpackUint2x32(header.v[1]));
     uvec4 maxKey = uvec4(unpackUint2x32(header.v[2]), unpackUint2x32(header.v[3]));
-    vec3 lo = vec3FromOrderedKey(minKey.xyz);
-    vec3 hi = vec3FromOrderedKey(maxKey.xyz);
-    uvec2 xy = unpackUint2x32(Uint64Array(pc.centroids).v[2u * i]);
-    vec3 c = vec3(uintBitsToFloat(xy), FloatArray(pc.centroids).v[4u * i + 2u]);
-    uint64_t code = mortonEncode(mortonLattice(c, lo, hi));
+    vec3 sceneLo = vec3FromOrderedKey(minKey.xyz);
+    vec3 sceneHi = vec3FromOrderedKey(maxKey.xyz);
+    vec3 a, b, c;
+    geometryTriangleVertices(i, a, b, c);
+    vec3 lo = min(min(a, b), c);
+    vec3 hi = max(max(a, b), c);
+    // precise: the CPU reference evaluates (lo + hi) / 2 and (a + b + c) / 3 in the same order.
+    precise vec3 centre = pc.centroidMode == kBvhCentroidBBox ? (lo + hi) * 0.5 : (a + b + c) / 3.0;
+    uint64_t code = mortonEncode(mortonLattice(centre, sceneLo, sceneHi));
     if (kMortonBits == 30u) {
-        UintArray(pc.keys).v[i] = uint(code);
+        Uint64Array(pc.keys).v[i] = code | (uint64_t(i) << 32);
     } else {
         Uint64Array(pc.keys).v[i] = code;
+        UintArray(pc.primIds).v[i] = i;
     }
-    UintArray(pc.primIds).v[i] = i;
 }

@@ -3,7 +3,7 @@
 // m(p) = b_z,k b_y,k b_x,k ... b_z,1 b_y,1 b_x,1, so that bit 3k - 1 (the first bit read from the left) is
 // z's top bit. Also the common-prefix function of Karras 2012 §4 on keys augmented by their index, which
 // makes duplicate codes work (§4: "concatenate each key with its index").
-// Both code widths travel as uint64_t here; buffers hold uint (30) or uint64_t (63) per kMortonBits.
+// Both code widths travel as uint64_t here and in the buffers (see mortonLoadKey).
 #ifndef RT_LIB_MORTON_GLSL
 #define RT_LIB_MORTON_GLSL
 
@@ -43,9 +43,22 @@ uvec3 mortonLattice(vec3 c, vec3 lo, vec3 hi) {
 }
 
 // Sorted-key access for either width (needs lib/common.glsl).
+// 30-bit codes share a uint64_t with their triangle id (code in the low word, bvh/morton_codes.comp);
+// 63-bit codes fill theirs and the ids sit in their own array.
 uint64_t mortonLoadKey(uint64_t keys, uint i) {
-    if (kMortonBits == 30u) return uint64_t(UintArray(keys).v[i]);
+    if (kMortonBits == 30u) return Uint64Array(keys).v[i] & 0xFFFFFFFFul;
     return Uint64Array(keys).v[i];
+}
+
+// The triangle id at sorted position i, and its code with it (one load for 30-bit keys).
+uint mortonLoadKeyAndPrimId(uint64_t keys, uint64_t primIds, uint i, out uint64_t code) {
+    uint64_t word = Uint64Array(keys).v[i];
+    if (kMortonBits == 30u) {
+        code = word & 0xFFFFFFFFul;
+        return uint(word >> 32);
+    }
+    code = word;
+    return UintArray(primIds).v[i];
 }
 
 uint clz32(uint x) { return uint(31 - findMSB(x)); }  // findMSB(0) = -1, so clz32(0) = 32

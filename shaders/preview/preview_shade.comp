@@ -17,9 +17,9 @@ void main() {
     vec3 radiance = pc.environment.rgb;
     if (hit.triangle != kHitMiss) {
         UintArray tris = UintArray(pc.triangles);
-        uint i0 = tris.v[3 * hit.triangle + 0];
-        uint i1 = tris.v[3 * hit.triangle + 1];
-        uint i2 = tris.v[3 * hit.triangle + 2];
+        uint i0 = tris.v[4 * hit.triangle + 0];
+        uint i1 = tris.v[4 * hit.triangle + 1];
+        uint i2 = tris.v[4 * hit.triangle + 2];
         Vec4Array normals = Vec4Array(pc.normals);
         float b1 = hit.barycentrics.x, b2 = hit.barycentrics.y;
         vec3 n = (1.0 - b1 - b2) * normals.v[i0].xyz + b1 * normals.v[i1].xyz + b2 * normals.v[i2].xyz;

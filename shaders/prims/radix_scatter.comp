@@ -11,7 +11,8 @@
 //    lanes; cost 8 ballots per row whatever the subgroup size, the right choice on 32- and 64-wide GPUs.
 //  - shuffles: kSubgroupSize - 1 rotations compare every lane with every other; on lavapipe a shuffle is
 //    one vector permute while a ballot is a loop over the lanes, so this is ~4x cheaper at 8 lanes.
-// Contract: reads keysIn/valuesIn[0 .. n) and the scanned histogram; writes keysOut/valuesOut[0 .. n).
+// Contract: reads keysIn/valuesIn[0 .. n) and the scanned histogram; writes keysOut/valuesOut[0 .. n)
+// (values only with kHasValues).
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_ballot : require
 #extension GL_KHR_shader_subgroup_shuffle : require
@@ -22,6 +23,8 @@
 layout(constant_id = 2) const uint kRows = 64;
 layout(constant_id = 3) const uint kKeyWords = 1;
 layout(constant_id = 4) const uint kMatchWithShuffles = 0;
+// 0: keys only (RadixSortBuffers without values), for keys that carry their payload in their high bits.
+layout(constant_id = 5) const uint kHasValues = 1;
 layout(push_constant, scalar) uniform Push { RadixPush pc; };
 
 #include "lib/prims_radix.glsl"
@@ -80,7 +83,7 @@ void main() {
         uint value = 0u;
         if (valid) {
             key = loadKey(pc.keysIn, idx);
-            value = UintArray(pc.valuesIn).v[idx];
+            if (kHasValues != 0u) value = UintArray(pc.valuesIn).v[idx];
         }
         uint digit = keyDigit(key);
         uint rank;
@@ -94,7 +97,7 @@ void main() {
         subgroupBarrier();
         if (valid) {
             storeKey(pc.keysOut, pos, key);
-            UintArray(pc.valuesOut).v[pos] = value;
+            if (kHasValues != 0u) UintArray(pc.valuesOut).v[pos] = value;
         }
     }
 }

@@ -15,10 +15,11 @@ RT_GPU_CONST kBvhReduceWorkgroupSize = 256;
 RT_GPU_CONST kBvhLeafFlag = 0x80000000u;
 RT_GPU_CONST kBvhCentroidBarycenter = 0u;
 RT_GPU_CONST kBvhCentroidBBox = 1u;
-// Specialization constant id 2 of every pass that reads Morton codes: 30 (uint keys) or 63 (uint64 keys).
+// Specialization constant id 2 of every pass that reads Morton codes: 30 or 63 (lib/morton.glsl).
 RT_GPU_CONST kBvhSpecMortonBits = 2u;
-// Specialization constant id 2 of bvh/lbvh_boxes: 1 = memory barriers in divergent code (all but llvmpipe).
-RT_GPU_CONST kBvhSpecDivergentBarriers = 2u;
+// Specialization constant id 3 of bvh/lbvh_boxes (2 is the Morton width): 1 = memory barriers in divergent
+// code (all but llvmpipe).
+RT_GPU_CONST kBvhSpecDivergentBarriers = 3u;
 // bvh/lbvh_bottom_up: id 2 is the Morton width, 3 the divergent barriers, 4 = 1 with --max-leaf-size > 1.
 RT_GPU_CONST kBvhSpecBottomUpBarriers = 3u;
 RT_GPU_CONST kBvhSpecBottomUpCollapse = 4u;
@@ -51,23 +52,20 @@ struct BvhBuildHeader {
     uint nodeCount;     // nodes left after bvh/collapse (--max-leaf-size > 1), set by its scan
 };
 
+// The passes that read triangles do so through the geometry texels (set 0, lib/geometry_texels.glsl); no
+// pass stores triangle boxes or centre points.
 struct BvhBoundsPush {
-    RtDeviceAddress positions;  // vec4 per vertex (xyz used)
-    RtDeviceAddress triangles;  // 3 uint vertex indices per triangle
-    RtDeviceAddress primBoxes;  // out: BvhBox per triangle
-    RtDeviceAddress centroids;  // out: vec4 per triangle (xyz = centre point, w = 0)
-    RtDeviceAddress header;     // atomicMin/atomicMax into sceneMinKey/sceneMaxKey
+    RtDeviceAddress header;  // atomicMin/atomicMax into sceneMinKey/sceneMaxKey
     uint primCount;
-    uint centroidMode;  // kBvhCentroidBarycenter or kBvhCentroidBBox
+    uint pad0;
 };
 
 struct BvhMortonPush {
-    RtDeviceAddress centroids;  // vec4 per triangle
-    RtDeviceAddress header;     // reads the scene box
-    RtDeviceAddress keys;       // out: uint or uint64 Morton code per triangle
-    RtDeviceAddress primIds;    // out: identity, the sort's values
+    RtDeviceAddress header;   // reads the scene box
+    RtDeviceAddress keys;     // out: uint64 per triangle, 30-bit code | id << 32, or the 63-bit code
+    RtDeviceAddress primIds;  // out (63-bit codes): identity, the sort's values
     uint primCount;
-    uint pad0;
+    uint centroidMode;  // kBvhCentroidBarycenter or kBvhCentroidBBox
 };
 
 struct BvhSplitMarkersPush {
@@ -107,7 +105,7 @@ struct BvhSplitNodesPush {
 struct BvhLayoutPush {
     RtDeviceAddress buildNodes;
     RtDeviceAddress header;       // reads rootSplit
-    RtDeviceAddress primBoxes;    // for the tree of one triangle
+    RtDeviceAddress primIds;      // out (n = 1 only): primIds[0] = 0
     RtDeviceAddress nodes;        // out (n < 2 only): nodes[0]
     RtDeviceAddress parents;      // out: max(n - 1, 1) uint, bvh_node.h parent | kBvhParentRightBit
     RtDeviceAddress leafParents;  // out: n uint, the same for each leaf
@@ -118,8 +116,8 @@ struct BvhLayoutPush {
 };
 
 struct BvhBoxesPush {
-    RtDeviceAddress primBoxes;    // BvhBox per triangle (original order)
-    RtDeviceAddress primIds;      // sorted position -> triangle id
+    RtDeviceAddress keys;         // sorted keys (mortonLoadKeyAndPrimId)
+    RtDeviceAddress primIds;      // sorted position -> triangle id: read for 63-bit codes, written for 30
     RtDeviceAddress parents;      // from bvh/layout
     RtDeviceAddress leafParents;  // from bvh/layout
     RtDeviceAddress nodes;        // out: every child slot of the n - 1 BvhNode
@@ -133,7 +131,7 @@ struct BvhBoxesPush {
 // bvh_node.h id is known before any node exists) and the whole tree of 0 or 1 triangles. One thread.
 struct BvhRootPush {
     RtDeviceAddress keys;       // sorted Morton codes
-    RtDeviceAddress primBoxes;  // for the tree of one triangle
+    RtDeviceAddress primIds;    // out (n = 1 only): primIds[0] = 0
     RtDeviceAddress nodes;      // out (n < 2 only): nodes[0]
     RtDeviceAddress parents;    // out: parents[0] = kBvhInvalidIndex (the root's)
     RtDeviceAddress header;     // out: rootNode = 0, rootSplit
@@ -144,9 +142,8 @@ struct BvhRootPush {
 // bvh/hierarchy (--bvh karras), second pass: Apetrei 2014's bottom-up construction of the same radix tree,
 // straight into the traversal layout, with its boxes, parents and height.
 struct BvhBottomUpPush {
-    RtDeviceAddress keys;           // sorted Morton codes
-    RtDeviceAddress primBoxes;      // BvhBox per triangle (original order)
-    RtDeviceAddress primIds;        // sorted position -> triangle id
+    RtDeviceAddress keys;           // sorted keys (mortonLoadKeyAndPrimId)
+    RtDeviceAddress primIds;        // sorted position -> triangle id: read for 63-bit codes, written for 30
     RtDeviceAddress nodes;          // out: every child slot of the n - 1 BvhNode
     RtDeviceAddress parents;        // out: n - 1 uint, parent | kBvhParentRightBit (the root's by BvhRootPush)
     RtDeviceAddress visitCounts;    // n - 1 uint, zeroed before the pass
@@ -177,8 +174,8 @@ RT_GPU_END
 static_assert(sizeof(rt::gpu::BvhBox) == 32);
 static_assert(sizeof(rt::gpu::BvhBuildNode) == 24);
 static_assert(sizeof(rt::gpu::BvhBuildHeader) == 48);
-static_assert(sizeof(rt::gpu::BvhBoundsPush) == 48);
-static_assert(sizeof(rt::gpu::BvhMortonPush) == 40);
+static_assert(sizeof(rt::gpu::BvhBoundsPush) == 16);
+static_assert(sizeof(rt::gpu::BvhMortonPush) == 32);
 static_assert(sizeof(rt::gpu::BvhSplitMarkersPush) == 24);
 static_assert(sizeof(rt::gpu::BvhSplitArgsPush) == 32);
 static_assert(sizeof(rt::gpu::BvhSplitUnpackPush) == 32);
@@ -187,7 +184,7 @@ static_assert(sizeof(rt::gpu::BvhBoxesPush) == 64);
 static_assert(sizeof(rt::gpu::BvhLayoutPush) == 72);
 static_assert(sizeof(rt::gpu::BvhCollapsePush) == 64);
 static_assert(sizeof(rt::gpu::BvhRootPush) == 48);
-static_assert(sizeof(rt::gpu::BvhBottomUpPush) == 88);
+static_assert(sizeof(rt::gpu::BvhBottomUpPush) == 80);
 #else
 layout(buffer_reference, scalar, buffer_reference_align = 16) buffer BvhBoxArray { BvhBox v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer BvhBuildNodeArray { BvhBuildNode v[]; };

@@ -34,7 +34,7 @@ struct PreviewShadePush {
     RtDeviceAddress rays;               // pixelCount gpu::Ray
     RtDeviceAddress hits;               // pixelCount gpu::Hit
     RtDeviceAddress normals;            // vec4 per vertex, world space
-    RtDeviceAddress triangles;          // 3 uint per triangle
+    RtDeviceAddress triangles;          // uvec4 per triangle (xyz = vertex indices)
     RtDeviceAddress triangleMaterials;  // uint per triangle
     RtDeviceAddress materials;          // PreviewMaterial per material
     RtDeviceAddress image;              // pixelCount vec4, accumulated: image += weight * radiance

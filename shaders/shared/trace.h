@@ -72,7 +72,7 @@ struct TraceGroupStats {
 // only when nodesIn != 0) into the texel-buffer-capable node buffer.
 struct TraceGatherPush {
     RtDeviceAddress positions;    // vec4 per vertex (xyz used)
-    RtDeviceAddress triangles;    // 3 uint vertex indices per triangle
+    RtDeviceAddress triangles;    // uvec4 per triangle (xyz = vertex indices)
     RtDeviceAddress primIndices;  // uint per slot: the triangle in that leaf-order slot
     RtDeviceAddress flags;        // 0, or a uint of kTraceTriangle* bits per scene triangle
     RtDeviceAddress texels;       // out: 3 vec4 per slot, the triangle texel layout above

@@ -18,9 +18,9 @@ void main() {
         Vec4Array positions = Vec4Array(pc.positions);
         uint flags = pc.flags != 0 ? UintArray(pc.flags).v[tri] : 0u;
         Vec4Array texels = Vec4Array(pc.texels);
-        texels.v[3 * i + 0] = vec4(positions.v[indices.v[3 * tri + 0]].xyz, uintBitsToFloat(tri));
-        texels.v[3 * i + 1] = vec4(positions.v[indices.v[3 * tri + 1]].xyz, uintBitsToFloat(flags));
-        texels.v[3 * i + 2] = vec4(positions.v[indices.v[3 * tri + 2]].xyz, 0.0);
+        texels.v[3 * i + 0] = vec4(positions.v[indices.v[4 * tri + 0]].xyz, uintBitsToFloat(tri));
+        texels.v[3 * i + 1] = vec4(positions.v[indices.v[4 * tri + 1]].xyz, uintBitsToFloat(flags));
+        texels.v[3 * i + 2] = vec4(positions.v[indices.v[4 * tri + 2]].xyz, 0.0);
     }
     if (pc.nodesIn != 0 && i < pc.nodeCount) {
         Vec4Array src = Vec4Array(pc.nodesIn);

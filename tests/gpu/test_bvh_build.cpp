@@ -58,7 +58,6 @@ glm::vec3 xyz(const glm::vec4& v) {
 struct GpuBuild {
     BvhHost bvh;
     std::vector<Aabb> primBoxes;
-    std::vector<glm::vec3> centroids;
     SortedCodes sorted;
     gpu::BvhBuildHeader header{};
     StageTimes times;
@@ -83,15 +82,21 @@ GpuBuild buildOnGpu(Context& ctx, const Soup& s, const BuildOptions& options) {
     rec.submitAndWait(&out.times);
     const uint32_t n = geometry.triangleCount;
     out.bvh = builder.download();
-    for (const gpu::BvhBox& b : builder.primBoxes().download<gpu::BvhBox>(n))
-        out.primBoxes.push_back(Aabb{xyz(b.lo), xyz(b.hi)});
-    for (const glm::vec4& c : builder.centroids().download<glm::vec4>(n)) out.centroids.push_back(xyz(c));
-    if (options.mortonBits == 30) {
-        for (uint32_t k : builder.sortedKeys().download<uint32_t>(n)) out.sorted.codes.push_back(k);
-    } else {
-        out.sorted.codes = builder.sortedKeys().download<uint64_t>(n);
-    }
+    // The build stores no triangle boxes or centre points (its passes recompute them from the geometry
+    // texels): the CPU's boxes, from the same floats, are what the tree must bound, and the codes, compared
+    // bit for bit, check the centre points.
+    out.primBoxes = triangleBoxes(s.positions, s.triangles);
+    std::vector<uint64_t> keys = builder.sortedKeys().download<uint64_t>(n);
     out.sorted.primIds = builder.sortedPrimIds().download<uint32_t>(n);
+    if (options.mortonBits == 30) {
+        // code | id << 32; the hierarchy wrote the ids out for traversal as well.
+        for (uint32_t p = 0; p < n; ++p) {
+            out.sorted.codes.push_back(keys[p] & 0xFFFFFFFFu);
+            EXPECT_EQ(keys[p] >> 32, out.sorted.primIds[p]) << "position " << p;
+        }
+    } else {
+        out.sorted.codes = keys;
+    }
     builder.header().download(&out.header, sizeof(out.header));
     return out;
 }
@@ -119,7 +124,7 @@ protected:
     static void TearDownTestSuite() { builderCache().clear(); }
 };
 
-TEST_F(BvhBuildTest, BoxesCentroidsCodesAndSortMatchTheCpu) {
+TEST_F(BvhBuildTest, SceneBoxCodesAndSortMatchTheCpu) {
     const Soup s = randomSoup(40000, 1);
     for (uint32_t bits : {30u, 63u}) {
         for (CentroidKind centroid : {CentroidKind::Barycenter, CentroidKind::BBox}) {
@@ -127,8 +132,6 @@ TEST_F(BvhBuildTest, BoxesCentroidsCodesAndSortMatchTheCpu) {
             BuildOptions options{BuilderKind::Karras, bits, centroid};
             GpuBuild g = buildOnGpu(ctx(), s, options);
             CpuLbvh cpu = buildLbvhCpu(s.positions, s.triangles, options);
-            ASSERT_EQ(g.primBoxes, cpu.primBoxes);
-            ASSERT_EQ(g.centroids, cpu.centroids);
             for (int a = 0; a < 3; ++a) {
                 EXPECT_EQ(fromOrderedKey(g.header.sceneMinKey[a]), cpu.sceneBox.lo[a]);
                 EXPECT_EQ(fromOrderedKey(g.header.sceneMaxKey[a]), cpu.sceneBox.hi[a]);

@@ -12,6 +12,7 @@
 #include <random>
 
 #include "engine/bvh/cpu_lbvh.h"
+#include "engine/bvh/gpu_scene_geometry.h"
 #include "engine/bvh/lbvh_builder.h"
 #include "engine/vk/buffer.h"
 #include "engine/vk/command_recorder.h"
@@ -48,13 +49,19 @@ protected:
         std::iota(sorted.primIds.begin(), sorted.primIds.end(), 0u);
         std::shuffle(sorted.primIds.begin(), sorted.primIds.end(), rng);
         std::uniform_real_distribution<float> coord(-10.0f, 10.0f), size(0.0f, 1.0f);
+        // Random boxes, each as the degenerate triangle (lo, hi, lo) whose box it is exactly: the leaf steps
+        // read their boxes from the geometry.
         std::vector<Aabb> boxes(n);
-        std::vector<gpu::BvhBox> gpuBoxes(n);
+        std::vector<glm::vec3> corners(2 * size_t(n));
+        std::vector<glm::uvec3> triangles(n);
         for (uint32_t i = 0; i < n; ++i) {
             glm::vec3 lo(coord(rng), coord(rng), coord(rng));
             boxes[i] = Aabb{lo, lo + glm::vec3(size(rng), size(rng), size(rng))};
-            gpuBoxes[i] = gpu::BvhBox{glm::vec4(boxes[i].lo, 0.0f), glm::vec4(boxes[i].hi, 0.0f)};
+            corners[2 * i] = boxes[i].lo;
+            corners[2 * i + 1] = boxes[i].hi;
+            triangles[i] = glm::uvec3(2 * i, 2 * i + 1, 2 * i);
         }
+        GpuSceneGeometry geometry = GpuSceneGeometry::upload(ctx(), corners, triangles);
         BvhHost expected = buildRadixTreeCpu(sorted, boxes, bits);
         ASSERT_EQ(validateBvh(expected, boxes), "");
         for (BuilderKind kind : {BuilderKind::Karras, BuilderKind::SplitList}) {
@@ -63,15 +70,17 @@ protected:
             LbvhBuilder& b = builder(kind, bits);
             b.reserve(n);
             if (bits == 30) {
-                std::vector<uint32_t> narrow(codes.begin(), codes.end());
-                b.sortedKeys().upload(narrow);
+                // 30-bit keys carry their triangle id in the high word (LbvhBuilder::sortedKeys).
+                std::vector<uint64_t> packed(n);
+                for (uint32_t p = 0; p < n; ++p) packed[p] = codes[p] | (uint64_t(sorted.primIds[p]) << 32);
+                b.sortedKeys().upload(packed);
+                b.sortedPrimIds().upload(std::vector<uint32_t>(n, 0xDEADBEEFu));  // the build writes them
             } else {
                 b.sortedKeys().upload(codes);
+                b.sortedPrimIds().upload(sorted.primIds);
             }
-            b.sortedPrimIds().upload(sorted.primIds);
-            b.primBoxes().upload(gpuBoxes);
             CommandRecorder rec(ctx());
-            b.recordFromSortedCodes(rec, n);
+            b.recordFromSortedCodes(rec, geometry, n);
             rec.submitAndWait();
             BvhHost got = b.download();
             ASSERT_EQ(validateBvh(got, boxes), "");

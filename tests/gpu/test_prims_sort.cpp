@@ -236,6 +236,45 @@ TEST_F(PrimsSortTest, SixtyFourBitKeys) {
     check(*c);
 }
 
+// Keys-only sorts (no value spans): 64-bit keys whose high word is a payload that only rides along, as the
+// LBVH build's 30-bit Morton codes carry their triangle ids. Equal key bits keep their input order.
+TEST_F(PrimsSortTest, KeysOnlyCarryTheBitsAbove) {
+    for (uint32_t sortShape = 0; sortShape < 2; ++sortShape) {
+        RadixSort sort(ctx(), sortShape == 0 ? RadixSortOptions{} : RadixSortOptions{RadixRanking::Ballots, 2048, 8});
+        for (uint32_t keyBits : {30u, 12u}) {
+            for (uint32_t n : {1u, 1000u, 3 * sort.chunkSize() + 7, 100003u}) {
+                SCOPED_TRACE("shape " + std::to_string(sortShape) + ", " + std::to_string(keyBits) + " bits, n " +
+                             std::to_string(n));
+                std::mt19937_64 rng(n + keyBits);
+                std::vector<uint64_t> keys(n);
+                for (uint32_t i = 0; i < n; ++i) keys[i] = (rng() & ((1ull << keyBits) - 1)) | (uint64_t(i) << 32);
+                Buffer in(ctx(), uint64_t(n) * 8, MemoryUsage::DeviceLocal, "test/keys-only");
+                Buffer alt(ctx(), uint64_t(n) * 8, MemoryUsage::DeviceLocal, "test/keys-only-alt");
+                Buffer scratch(ctx(), sort.scratchBytes(n), MemoryUsage::DeviceLocal, "test/keys-only-scratch");
+                in.upload(keys);
+                CommandRecorder rec(ctx());
+                RadixSortResult result =
+                    sort.record(rec, RadixSortBuffers{in, DeviceSpan(), alt, DeviceSpan()}, KeyWidth::Bits64,
+                                keyBits, ElementCount::fromHost(n), scratch);
+                rec.submitAndWait();
+                std::vector<uint64_t> got = (result.inAlternate ? alt : in).download<uint64_t>(n);
+                std::vector<uint64_t> expected = keys;
+                std::stable_sort(expected.begin(), expected.end(),
+                                 [](uint64_t x, uint64_t y) { return uint32_t(x) < uint32_t(y); });
+                ASSERT_EQ(got, expected);
+            }
+        }
+    }
+    // One value span without the other is a mistake, not a keys-only sort.
+    RadixSort sort(ctx());
+    Buffer keys(ctx(), 64 * 8, MemoryUsage::DeviceLocal, "test/keys-only-bad");
+    Buffer scratch(ctx(), sort.scratchBytes(64), MemoryUsage::DeviceLocal, "test/keys-only-bad-scratch");
+    CommandRecorder rec(ctx());
+    EXPECT_THROW(sort.record(rec, RadixSortBuffers{keys, keys, keys, DeviceSpan()}, KeyWidth::Bits64, 30,
+                             ElementCount::fromHost(64), scratch),
+                 std::logic_error);
+}
+
 // A GPU count well below the maximum the scratch was sized for, and one above it (clamped to the maximum).
 TEST_F(PrimsSortTest, DeviceCountBelowMax) {
     RadixSort sort(ctx());

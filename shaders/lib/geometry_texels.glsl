@@ -1,0 +1,29 @@
+// The scene's triangle soup read through texel buffers (engine/bvh/gpu_scene_geometry.h): set 0, binding 0
+// = one RGBA32F texel per vertex, binding 1 = one RGBA32UI texel per triangle (xyz = vertex indices).
+// On llvmpipe a texelFetch is one call that loads all 8 lanes' 16 bytes, while a buffer load loops over the
+// lanes once per 32- or 64-bit component (a throw-away kernel over 4M elements: a 16-byte texel fetch added
+// 1.0 ns per element, two 64-bit buffer loads 2.0 ns, a uvec4 buffer load 2.8 ns).
+#ifndef RT_LIB_GEOMETRY_TEXELS_GLSL
+#define RT_LIB_GEOMETRY_TEXELS_GLSL
+
+layout(set = 0, binding = 0) uniform samplerBuffer geometryPositions;
+layout(set = 0, binding = 1) uniform usamplerBuffer geometryTriangles;
+
+uvec3 geometryTriangle(uint t) { return texelFetch(geometryTriangles, int(t)).xyz; }
+vec3 geometryVertex(uint v) { return texelFetch(geometryPositions, int(v)).xyz; }
+
+void geometryTriangleVertices(uint t, out vec3 a, out vec3 b, out vec3 c) {
+    uvec3 tri = geometryTriangle(t);
+    a = geometryVertex(tri.x);
+    b = geometryVertex(tri.y);
+    c = geometryVertex(tri.z);
+}
+
+void geometryTriangleBox(uint t, out vec3 lo, out vec3 hi) {
+    vec3 a, b, c;
+    geometryTriangleVertices(t, a, b, c);
+    lo = min(min(a, b), c);
+    hi = max(max(a, b), c);
+}
+
+#endif
