@@ -19,6 +19,7 @@
 // root's is lbvh_root's), siblingBounds as scratch, header.treeHeight, and with spec constant 4 keep[n - 1]
 // and ranges[n - 1] for bvh/collapse. Runs only for n >= 2.
 #extension GL_GOOGLE_include_directive : require
+#extension GL_KHR_shader_subgroup_shuffle : require
 #include "shared/bvh_build.h"
 #include "shared/bvh_node.h"
 #include "lib/common.glsl"
@@ -60,6 +61,15 @@ void loadBox(uint64_t base, uint w0, out vec3 lo, out vec3 hi) {
 
 int delta(uint64_t ci, uint64_t cj, uint i, uint j) { return mortonCommonPrefix(ci, cj, i, j); }
 
+// Child slot (node, side) := (box, ref, count).
+void writeChildSlot(Words64 slots, uint node, bool left, vec3 lo, vec3 hi, uint ref, uint count) {
+    uint w = 8u * node + (left ? 0u : 4u);
+    slots.v[w] = pack2(lo.x, lo.y);
+    slots.v[w + 1u] = pack2(lo.z, ref);
+    slots.v[w + 2u] = pack2(hi.x, hi.y);
+    slots.v[w + 3u] = pack2(hi.z, count);
+}
+
 void main() {
     uint k = linearInvocationIndex();
     uint n = pc.primCount;
@@ -74,8 +84,12 @@ void main() {
     uint64_t code;
     uint prim = mortonLoadKeyAndPrimId(pc.keys, pc.primIds, k, code);
     if (kMortonBits == 30u) UintArray(pc.primIds).v[k] = prim;  // the leaf order, for traversal
-    uint64_t codeLeft = mortonLoadKey(pc.keys, max(k, 1u) - 1u);
-    uint64_t codeRight = mortonLoadKey(pc.keys, min(k + 1u, n - 1u));
+    // The neighbours' codes from the neighbouring lanes; only the subgroup's end lanes load theirs.
+    uint lane = gl_SubgroupInvocationID;
+    uint64_t codeLeft = packUint2x32(subgroupShuffle(unpackUint2x32(code), max(lane, 1u) - 1u));
+    uint64_t codeRight = packUint2x32(subgroupShuffle(unpackUint2x32(code), min(lane + 1u, gl_SubgroupSize - 1u)));
+    if (lane == 0u) codeLeft = mortonLoadKey(pc.keys, max(k, 1u) - 1u);
+    if (lane + 1u == gl_SubgroupSize || k + 1u >= n) codeRight = mortonLoadKey(pc.keys, min(k + 1u, n - 1u));
     int deltaLeft = k > 0u ? delta(codeLeft, code, k - 1u, k) : -1;
     int deltaRight = k + 1u < n ? delta(code, codeRight, k, k + 1u) : -1;
     vec3 lo, hi;
@@ -85,14 +99,45 @@ void main() {
     uint count = 1u;  // the slot's count field: 1 for a leaf, 0 for an inner node
     uint height = 0u;
     bool root = false;
-    for (uint step = 0u; step < kMaxSteps; ++step) {
+
+    // Leaf pairs. When leaves k and k + 1 are the two children of node k (about 2 in 3 leaves of an LBVH)
+    // and sit in one subgroup, the left one completes node k from its neighbour's registers: no visit
+    // word, no sibling bound, no reread of the sibling's slot. Shuffles are vector permutes on llvmpipe,
+    // where the atomic and the reads it saves are loops over the lanes. Lanes past n have returned; their
+    // values are only read where k + 1 < n.
+    bool leftChild = deltaRight > deltaLeft;
+    bool nextLeft = subgroupShuffle(leftChild ? 1u : 0u, min(lane + 1u, gl_SubgroupSize - 1u)) != 0u;
+    bool previousLeft = subgroupShuffle(leftChild ? 1u : 0u, max(lane, 1u) - 1u) != 0u;
+    int nextDeltaRight = subgroupShuffle(deltaRight, min(lane + 1u, gl_SubgroupSize - 1u));
+    vec3 nextLo = subgroupShuffle(lo, min(lane + 1u, gl_SubgroupSize - 1u));
+    vec3 nextHi = subgroupShuffle(hi, min(lane + 1u, gl_SubgroupSize - 1u));
+    bool pairLeft = leftChild && !nextLeft && lane + 1u < gl_SubgroupSize && k + 1u < n;
+    bool pairRight = !leftChild && previousLeft && lane > 0u;
+    if (pairLeft || pairRight) {
+        uint node = bvhCanonicalId(pairLeft ? k : k - 1u, rootSplit);
+        writeChildSlot(slots, node, pairLeft, lo, hi, k, 1u);
+        if (pairLeft) {
+            lo = min(lo, nextLo);
+            hi = max(hi, nextHi);
+            r = k + 1u;
+            deltaRight = nextDeltaRight;
+            height = 1u;
+            ref = node;
+            count = 0u;
+            if (kCollapse) {
+                UintArray(pc.keep).v[node] = node == 0u || 2u > pc.maxLeafSize ? 1u : 0u;
+                Words64(pc.ranges).v[node] = packUint2x32(uvec2(l, r));
+            }
+            root = node == 0u;
+        }
+    }
+    bool climb = !pairRight && !root;
+
+    for (uint step = 0u; climb && step < kMaxSteps; ++step) {
         bool left = deltaRight > deltaLeft;  // the parent splits at r (we are its left child) or at l - 1
         uint node = bvhCanonicalId(left ? r : l - 1u, rootSplit);
         uint w = 8u * node + (left ? 0u : 4u);
-        slots.v[w] = pack2(lo.x, lo.y);
-        slots.v[w + 1u] = pack2(lo.z, ref);
-        slots.v[w + 2u] = pack2(hi.x, hi.y);
-        slots.v[w + 3u] = pack2(hi.z, count);
+        writeChildSlot(slots, node, left, lo, hi, ref, count);
         if (count == 0u) parents.v[ref] = node | (left ? 0u : kBvhParentRightBit);
         uint farDelta = uint((left ? deltaLeft : deltaRight) + 1);  // + 1: -1 past either end
         bounds.v[2u * node + (left ? 0u : 1u)] = packUint2x32(uvec2(left ? l : r, farDelta));
