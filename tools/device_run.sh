@@ -12,7 +12,7 @@ if [[ -z "${VK_DRIVER_FILES:-}" && -f /usr/local/nvidia/share/vulkan/icd.d/nvidi
     export VK_DRIVER_FILES=/usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json
 fi
 export XDG_CACHE_HOME="$out/cache"
-export RENDERTOOL_BENCH_SCENES="$root/.device/scenes" RENDERTOOL_SCENES_DIR="$root/.device/scenes"
+export RENDERTOOL_BENCH_SCENES="$root/.device/scenes"
 bin="$root/.device/bin"
 "$bin/rendertool" --list-devices | tee "$out/devices.txt"
 device="${RT_DEVICE:-NVIDIA}"

@@ -78,37 +78,6 @@ BenchScene sphereGrid(const std::string& name, glm::uvec3 grid, uint32_t rings, 
     return s;
 }
 
-std::vector<std::filesystem::path> sceneFiles() {
-    std::vector<std::filesystem::path> roots;
-    if (const char* env = std::getenv("RENDERTOOL_BENCH_SCENES")) {
-        std::string list = env;
-        for (size_t start = 0; start <= list.size();) {
-            size_t end = list.find(':', start);
-            if (end == std::string::npos) end = list.size();
-            if (end > start) roots.emplace_back(list.substr(start, end - start));
-            start = end + 1;
-        }
-    } else {
-        // The shared scenes sit beside the source tree (/work/shared/scenes for /work/main).
-        roots.push_back(
-            std::filesystem::path(__FILE__).parent_path().parent_path().parent_path().parent_path() /
-            "shared" / "scenes");
-    }
-    std::vector<std::filesystem::path> files;
-    for (const auto& root : roots) {
-        if (std::filesystem::is_regular_file(root)) {
-            files.push_back(root);
-            continue;
-        }
-        if (!std::filesystem::is_directory(root)) continue;
-        for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
-            std::string ext = entry.path().extension().string();
-            if (entry.is_regular_file() && (ext == ".gltf" || ext == ".glb")) files.push_back(entry.path());
-        }
-    }
-    std::sort(files.begin(), files.end());
-    return files;
-}
 
 // ---- Embree 3 through rtcBuildBVH, with node callbacks that keep the tree for its SAH cost ----
 
@@ -275,10 +244,10 @@ public:
                          " warm-up; Embree 3 rtcBuildBVH (" + std::to_string(kEmbreeThreads) +
                          " threads, wall clock) and CPU binned SAH (1 thread) from the same triangle boxes; "
                          "SAH cost C_t = C_i = 1 over the root's area, 1 triangle per leaf");
-        std::vector<std::filesystem::path> files = sceneFiles();
+        std::vector<std::filesystem::path> files = benchSceneFiles();
         for (const auto& file : files) {
             std::string stem = file.stem().string();
-            if (options_.quick && stem != "teapot" && stem != "chinesedragon") continue;
+            if (options_.quick && !benchScenesChosen() && stem != "teapot" && stem != "chinesedragon") continue;
             scene::Scene loaded = scene::loadScene(file);
             runScene(BenchScene{stem, std::move(loaded.positions), std::move(loaded.triangles)});
         }
@@ -316,10 +285,13 @@ private:
                                              {BuilderKind::SplitList, 63}};
         // RENDERTOOL_BENCH_BVH_CONFIGS=karras30,split30 limits the GPU builds to those configurations.
         const char* only = std::getenv("RENDERTOOL_BENCH_BVH_CONFIGS");
+        std::string wanted = ",";  // appended piecewise: GCC 12 warns (-Wrestrict) on "," + s + ","
+        if (only) wanted.append(only).append(",");
         for (const BuildOptions& o : configs) {
             std::string name = configName(o) + "/" + s.name;
-            if (only && ("," + std::string(only) + ",").find("," + configName(o) + ",") == std::string::npos)
-                continue;
+            std::string needle = ",";
+            needle.append(configName(o)).append(",");
+            if (only && wanted.find(needle) == std::string::npos) continue;
             if (options_.quick && o.builder == BuilderKind::SplitList && o.mortonBits == 63) continue;
             GpuResult g;
             try {

@@ -6,8 +6,8 @@
 
 namespace rt::bench {
 
-// Scenes: every .gltf/.glb under $RENDERTOOL_BENCH_SCENES (a ':'-separated list of files and folders),
-// else the shared scenes next to the source tree; plus the generated sphere grids.
+// Scenes: benchSceneFiles() (bench_common.h; --quick: teapot and chinesedragon only) plus the generated
+// sphere grids.
 int runBvhBench(const BenchOptions& options);
 
 }  // namespace rt::bench

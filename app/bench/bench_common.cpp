@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 
 #include "app/cli_options.h"
@@ -11,6 +12,47 @@
 #include "engine/vk/context.h"
 
 namespace rt::bench {
+
+std::filesystem::path defaultSharedScenesDir() {
+    // RT_DEFAULT_SCENE is <source>/scenes/cornell_box.gltf; the shared scenes sit beside the checkout.
+    return std::filesystem::path(RT_DEFAULT_SCENE).parent_path().parent_path().parent_path() / "shared" /
+           "scenes";
+}
+
+bool benchScenesChosen() {
+    return std::getenv("RENDERTOOL_BENCH_SCENES") != nullptr || std::getenv("RENDERTOOL_SCENES_DIR") != nullptr;
+}
+
+std::vector<std::filesystem::path> benchSceneFiles() {
+    std::vector<std::filesystem::path> roots;
+    if (const char* env = std::getenv("RENDERTOOL_BENCH_SCENES")) {
+        std::string list = env;
+        for (size_t start = 0; start <= list.size();) {
+            size_t end = list.find(':', start);
+            if (end == std::string::npos) end = list.size();
+            if (end > start) roots.emplace_back(list.substr(start, end - start));
+            start = end + 1;
+        }
+    } else if (const char* dir = std::getenv("RENDERTOOL_SCENES_DIR")) {
+        roots.emplace_back(dir);
+    } else {
+        roots.push_back(defaultSharedScenesDir());
+    }
+    std::vector<std::filesystem::path> files;
+    for (const auto& root : roots) {
+        if (std::filesystem::is_regular_file(root)) {
+            files.push_back(root);
+            continue;
+        }
+        if (!std::filesystem::is_directory(root)) continue;
+        for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
+            std::string ext = entry.path().extension().string();
+            if (entry.is_regular_file() && (ext == ".gltf" || ext == ".glb")) files.push_back(entry.path());
+        }
+    }
+    std::sort(files.begin(), files.end());
+    return files;
+}
 
 std::string jsonEscape(const std::string& s) {
     std::string out;

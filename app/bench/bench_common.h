@@ -5,6 +5,7 @@
 // ran in the same process on the same input, "baseline", "baseline_value" and "ratio" (ours / baseline; above
 // 1 is faster for a throughput).
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <optional>
 #include <string>
@@ -67,6 +68,15 @@ double median(std::vector<double> values);
 // Wall-clock milliseconds of fn().
 double wallMs(const std::function<void()>& fn);
 std::string jsonEscape(const std::string& s);
+// The scenes a bench runs on: every .gltf/.glb under $RENDERTOOL_BENCH_SCENES (a ':'-separated list of
+// files and folders, searched recursively), else under the shared scenes beside the source tree
+// (RENDERTOOL_SCENES_DIR, the trace bench's old name for a single folder, is still read). Sorted.
+std::vector<std::filesystem::path> benchSceneFiles();
+// Whether the environment named the scenes: then --quick runs them all instead of its two default ones.
+bool benchScenesChosen();
+// The folder benchSceneFiles() searches when nothing is set.
+std::filesystem::path defaultSharedScenesDir();
+
 // Submits what `rec` recorded, waits, and returns the GPU milliseconds of timing scope `scope`.
 double submitAndTime(CommandRecorder& rec, const char* scope);
 

@@ -51,12 +51,6 @@ constexpr float kTRelTolerance = 1e-3f;
 constexpr double kAgreementGoal = 0.999;
 const char* kLoopNames[] = {"while-while", "if-if", "speculative", "step-leaves"};
 
-std::filesystem::path sharedScenesDir() {
-    if (const char* env = std::getenv("RENDERTOOL_SCENES_DIR")) return env;
-    // RT_DEFAULT_SCENE is <source>/scenes/cornell_box.gltf; the shared scenes sit beside the checkout.
-    return std::filesystem::path(RT_DEFAULT_SCENE).parent_path().parent_path().parent_path() / "shared" /
-           "scenes";
-}
 
 // Runs fn(begin, end) over [0, n) in chunks on `threads` threads (dynamic, so slow chunks balance out).
 void parallelChunks(size_t n, uint32_t threads, const std::function<void(size_t, size_t)>& fn) {
@@ -235,21 +229,20 @@ public:
             " warm-up, on the GPU LBVH and on the CPU binned-SAH tree; Embree 3: wall clock, same "
             "rays, same run, its own BVH. Ratio = ours / baseline (goal on lavapipe: >= 0.5 against "
             "rtcIntersect1 on 2 threads).");
-        std::vector<std::string> names = options_.quick
+        std::vector<std::string> names = options_.quick && !benchScenesChosen()
                                              ? std::vector<std::string>{"chinesedragon", "sampleroom"}
                                              : std::vector<std::string>{};
-        std::filesystem::path dir = sharedScenesDir();
-        if (!std::filesystem::is_directory(dir))
-            throw std::runtime_error("no shared scenes at " + dir.string() + " (set RENDERTOOL_SCENES_DIR)");
+        // A scene is named by its folder (shared/scenes/<name>/<file>.gltf) or, loose, by its file stem.
         std::vector<std::filesystem::path> files;
-        for (const auto& sub : std::filesystem::directory_iterator(dir)) {
-            if (!sub.is_directory()) continue;
-            std::string name = sub.path().filename().string();
-            if (!names.empty() && std::find(names.begin(), names.end(), name) == names.end()) continue;
-            for (const auto& f : std::filesystem::directory_iterator(sub.path()))
-                if (f.path().extension() == ".gltf" || f.path().extension() == ".glb")
-                    files.push_back(f.path());
+        for (const auto& file : benchSceneFiles()) {
+            std::string folder = file.parent_path().filename().string(), stem = file.stem().string();
+            if (names.empty() || std::find(names.begin(), names.end(), folder) != names.end() ||
+                std::find(names.begin(), names.end(), stem) != names.end())
+                files.push_back(file);
         }
+        if (files.empty())
+            throw std::runtime_error("no scenes found (searched $RENDERTOOL_BENCH_SCENES or " +
+                                     defaultSharedScenesDir().string() + ")");
         std::sort(files.begin(), files.end());
         for (const auto& file : files) benchScene(file);
         if (ctx_.validationMessageCount() > 0) {
