@@ -32,5 +32,22 @@ static_assert(sizeof(rt::gpu::Hit) == 16);
 #else
 layout(buffer_reference, scalar, buffer_reference_align = 16) buffer RayArray { Ray v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 16) buffer HitArray { Hit v[]; };
+layout(buffer_reference, std430, buffer_reference_align = 16) buffer RayWords64 { uint64_t v[]; };
+
+// Ray i and hit i as 64-bit words: llvmpipe runs every component of a buffer access as its own loop over
+// the lanes, so a ray costs 4 such loops instead of 8 and a hit 2 instead of 4 (the trace kernels' only
+// buffer traffic besides their texel fetches).
+Ray loadRayWords(uint64_t rays, uint i) {
+    RayWords64 w = RayWords64(rays);
+    uvec2 a = unpackUint2x32(w.v[4u * i]), b = unpackUint2x32(w.v[4u * i + 1u]);
+    uvec2 c = unpackUint2x32(w.v[4u * i + 2u]), d = unpackUint2x32(w.v[4u * i + 3u]);
+    return Ray(uintBitsToFloat(uvec4(a, b)), uintBitsToFloat(uvec4(c, d)));
+}
+
+void storeHitWords(uint64_t hits, uint i, Hit hit) {
+    RayWords64 w = RayWords64(hits);
+    w.v[2u * i] = packUint2x32(uvec2(floatBitsToUint(hit.t), hit.triangle));
+    w.v[2u * i + 1u] = packUint2x32(floatBitsToUint(hit.barycentrics));
+}
 #endif
 #endif

@@ -16,7 +16,7 @@ void main() {
     TraceCounters c = traceCountersZero();
     if (i < count) {
         bool truncated;
-        uint occluder = traceAnyHit(RayArray(pc.rays).v[i], pc.rootIndex, c, truncated);
+        uint occluder = traceAnyHit(loadRayWords(pc.rays, i), pc.rootIndex, c, truncated);
         UintArray(pc.hits).v[i] = occluder;
         if (truncated && pc.truncated != 0) atomicAdd(UintArray(pc.truncated).v[0], 1u);
         if (kTraceStatistics)

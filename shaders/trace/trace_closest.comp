@@ -17,8 +17,8 @@ void main() {
     TraceCounters c = traceCountersZero();
     if (i < count) {
         bool truncated;
-        Hit hit = traceClosestHit(RayArray(pc.rays).v[i], pc.rootIndex, c, truncated);
-        HitArray(pc.hits).v[i] = hit;
+        Hit hit = traceClosestHit(loadRayWords(pc.rays, i), pc.rootIndex, c, truncated);
+        storeHitWords(pc.hits, i, hit);
         if (truncated && pc.truncated != 0) atomicAdd(UintArray(pc.truncated).v[0], 1u);
         if (kTraceStatistics)
             TraceRayStatsArray(pc.rayStats).v[i] = TraceRayStats(c.nodes, c.triangles, c.iterations, 0u);
