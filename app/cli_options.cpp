@@ -50,6 +50,7 @@ std::vector<std::pair<std::string, std::string>> CliOptions::describe() const {
         {"bvh", bvhBuilder},
         {"morton_bits", mortonBits},
         {"centroid", centroid},
+        {"morton_lattice", mortonLattice},
         {"max_leaf_size", std::to_string(maxLeafSize)},
         {"output", outputPath},
         {"half", halfFloat ? "true" : "false"},
@@ -111,6 +112,10 @@ CliParseResult parseCommandLine(int argc, char** argv, CliOptions& o) {
     app.add_option("--centroid", o.centroid, "Triangle centre point for Morton codes: bbox or barycenter")
         ->group(rendering)
         ->check(CLI::IsMember({"bbox", "barycenter"}));
+    app.add_option("--morton-lattice", o.mortonLattice,
+                   "Morton lattice: cube (cubic cells) or box (the seed's: the scene box scaled to the unit cube)")
+        ->group(rendering)
+        ->check(CLI::IsMember({"cube", "box"}));
     app.add_option("--max-leaf-size", o.maxLeafSize, "Collapse subtrees of at most N triangles into one leaf")
         ->group(rendering)
         ->check(CLI::Range(1u, 64u));

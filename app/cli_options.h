@@ -26,6 +26,7 @@ struct CliOptions {
     std::string bvhBuilder = "karras";
     std::string mortonBits = "30";
     std::string centroid = "bbox";
+    std::string mortonLattice = "cube";
     uint32_t maxLeafSize = 1;
     // Output
     std::string outputPath = "out.exr";

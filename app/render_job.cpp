@@ -64,6 +64,7 @@ BuildOptions buildOptionsFrom(const CliOptions& options) {
     b.builder = parseBuilderKind(options.bvhBuilder);
     b.mortonBits = parseMortonBits(options.mortonBits);
     b.centroid = parseCentroidKind(options.centroid);
+    b.lattice = parseMortonLattice(options.mortonLattice);
     b.maxLeafSize = options.maxLeafSize;
     validate(b);
     return b;

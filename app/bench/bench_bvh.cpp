@@ -227,7 +227,8 @@ GpuResult buildGpu(const Context& ctx, const GpuSceneGeometry& geometry, const B
 
 std::string configName(const BuildOptions& o) {
     return (o.builder == BuilderKind::Karras ? "karras" : "split") + std::to_string(o.mortonBits) +
-           (o.centroid == CentroidKind::Barycenter ? "-barycenter" : "");
+           (o.centroid == CentroidKind::Barycenter ? "-barycenter" : "") +
+           (o.lattice == MortonLattice::Box ? "-box" : "");
 }
 
 class BvhBench {
@@ -278,9 +279,11 @@ private:
             {"cpu-sah/" + s.name + "/sah", n, "SAH", cpuSahCost, "embree-medium", mediumSah, ""});
 
         GpuSceneGeometry geometry = GpuSceneGeometry::upload(ctx_, s.positions, s.triangles);
+        // karras30-box: the seed's box-shaped lattice, to show what cubic cells buy.
         std::vector<BuildOptions> configs = {{BuilderKind::Karras, 30},
                                              {BuilderKind::Karras, 63},
                                              {BuilderKind::Karras, 30, CentroidKind::Barycenter},
+                                             {BuilderKind::Karras, 30, CentroidKind::BBox, 1, MortonLattice::Box},
                                              {BuilderKind::SplitList, 30},
                                              {BuilderKind::SplitList, 63}};
         // RENDERTOOL_BENCH_BVH_CONFIGS=karras30,split30 limits the GPU builds to those configurations.

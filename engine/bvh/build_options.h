@@ -1,7 +1,8 @@
 #pragma once
-// How the GPU BVH is built (issue 5): the hierarchy builder, the Morton code width, the centre point of a
-// triangle and the leaf size. The parse helpers back rendertool's --bvh, --morton-bits, --centroid and
-// --max-leaf-size options and throw std::invalid_argument naming the accepted values.
+// How the GPU BVH is built (issue 5): the hierarchy builder, the Morton code width and lattice, the centre
+// point of a triangle and the leaf size. The parse helpers back rendertool's --bvh, --morton-bits,
+// --morton-lattice, --centroid and --max-leaf-size options and throw std::invalid_argument naming the
+// accepted values.
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -19,6 +20,12 @@ enum class CentroidKind {
     BBox,        // the centre of the triangle's box
 };
 
+// The lattice the centre points are quantized on, 2^k cells along the scene box's longest axis.
+enum class MortonLattice {
+    Box,   // the seed's: the scene box scaled to the unit cube, 2^k cells along every axis
+    Cube,  // cubic cells: the box's longest extent on every axis, so short axes get fewer cells
+};
+
 struct BuildOptions {
     BuilderKind builder = BuilderKind::Karras;
     uint32_t mortonBits = 30;  // 30 (k = 10) or 63 (k = 21)
@@ -28,6 +35,10 @@ struct BuildOptions {
     CentroidKind centroid = CentroidKind::BBox;
     // Subtrees of at most this many triangles become one leaf (1 = the seed's one triangle per leaf).
     uint32_t maxLeafSize = 1;
+    // Cubic cells by default: on the shared scenes they give up to 26% lower SAH cost than the seed's
+    // box-shaped ones (whose cells stretch along a scene's long axis) and LBVH traversal 1.0-1.45x faster
+    // (docs/bvh.md, "Lattice"); Box is the seed's mapping exactly.
+    MortonLattice lattice = MortonLattice::Cube;
 };
 
 inline BuilderKind parseBuilderKind(std::string_view text) {
@@ -48,6 +59,12 @@ inline CentroidKind parseCentroidKind(std::string_view text) {
     throw std::invalid_argument("--centroid must be barycenter or bbox, not '" + std::string(text) + "'");
 }
 
+inline MortonLattice parseMortonLattice(std::string_view text) {
+    if (text == "cube") return MortonLattice::Cube;
+    if (text == "box") return MortonLattice::Box;
+    throw std::invalid_argument("--morton-lattice must be cube or box, not '" + std::string(text) + "'");
+}
+
 inline uint32_t parseMaxLeafSize(std::string_view text) {
     uint64_t value = 0;
     bool ok = !text.empty() && text.size() <= 4;
@@ -66,6 +83,9 @@ inline std::string toString(BuilderKind kind) {
 }
 inline std::string toString(CentroidKind kind) {
     return kind == CentroidKind::BBox ? "bbox" : "barycenter";
+}
+inline std::string toString(MortonLattice lattice) {
+    return lattice == MortonLattice::Cube ? "cube" : "box";
 }
 
 // Throws std::invalid_argument for values the builder does not support (checked before any GPU work).

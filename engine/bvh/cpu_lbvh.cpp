@@ -41,11 +41,13 @@ Aabb unionOf(std::span<const Aabb> boxes) {
     return box;
 }
 
-glm::uvec3 mortonLattice(const glm::vec3& c, const Aabb& bounds, uint32_t mortonBits) {
+glm::uvec3 mortonLattice(const glm::vec3& c, const Aabb& bounds, uint32_t mortonBits, MortonLattice lattice) {
     const float cells = static_cast<float>(1u << (mortonBits / 3));
+    const glm::vec3 extents = bounds.hi - bounds.lo;
+    const float longest = std::max(std::max(extents.x, extents.y), extents.z);
     glm::uvec3 q;
     for (int a = 0; a < 3; ++a) {
-        float extent = bounds.hi[a] - bounds.lo[a];
+        float extent = lattice == MortonLattice::Cube ? longest : extents[a];
         float t = extent > 0.0f ? (c[a] - bounds.lo[a]) / extent : 0.0f;
         float s = t * cells;
         q[a] = static_cast<uint32_t>(std::clamp(s, 0.0f, cells - 1.0f));
@@ -63,8 +65,8 @@ uint64_t mortonEncode(const glm::uvec3& q, uint32_t mortonBits) {
     return code;
 }
 
-uint64_t mortonCode(const glm::vec3& c, const Aabb& bounds, uint32_t mortonBits) {
-    return mortonEncode(mortonLattice(c, bounds, mortonBits), mortonBits);
+uint64_t mortonCode(const glm::vec3& c, const Aabb& bounds, uint32_t mortonBits, MortonLattice lattice) {
+    return mortonEncode(mortonLattice(c, bounds, mortonBits, lattice), mortonBits);
 }
 
 uint32_t mortonPairLevel(uint64_t code, uint64_t nextCode, uint32_t i, uint32_t mortonBits) {
@@ -163,7 +165,7 @@ CpuLbvh buildLbvhCpu(std::span<const glm::vec3> positions, std::span<const glm::
     out.sceneBox = unionOf(out.primBoxes);
     std::vector<uint64_t> codes(triangles.size());
     for (size_t i = 0; i < codes.size(); ++i)
-        codes[i] = mortonCode(out.centroids[i], out.sceneBox, options.mortonBits);
+        codes[i] = mortonCode(out.centroids[i], out.sceneBox, options.mortonBits, options.lattice);
     out.sorted = sortMortonCodes(codes);
     out.bvh =
         collapseLeaves(buildRadixTreeCpu(out.sorted, out.primBoxes, options.mortonBits), options.maxLeafSize);

@@ -19,13 +19,16 @@ std::vector<glm::vec3> triangleCentroids(std::span<const glm::vec3> positions,
                                          std::span<const glm::uvec3> triangles, CentroidKind kind);
 Aabb unionOf(std::span<const Aabb> boxes);
 
-// The lattice cell of c on the 2^k grid over `bounds` scaled to the unit cube, k = mortonBits / 3
+// The lattice cell of c on the 2^k grid over `bounds` scaled to the unit cube, k = mortonBits / 3, or with
+// MortonLattice::Cube over the cube of the box's longest extent from bounds.lo
 // (shaders/lib/morton.glsl: mortonLattice).
-glm::uvec3 mortonLattice(const glm::vec3& c, const Aabb& bounds, uint32_t mortonBits);
+glm::uvec3 mortonLattice(const glm::vec3& c, const Aabb& bounds, uint32_t mortonBits,
+                         MortonLattice lattice = MortonLattice::Box);
 // m(p) = b_z,k b_y,k b_x,k ... b_z,1 b_y,1 b_x,1: bit 3j + 2 is z's bit j, 3j + 1 y's, 3j x's. Written as
 // a loop over bits here (the shader uses magic-number spreading), so the two are independent.
 uint64_t mortonEncode(const glm::uvec3& q, uint32_t mortonBits);
-uint64_t mortonCode(const glm::vec3& c, const Aabb& bounds, uint32_t mortonBits);
+uint64_t mortonCode(const glm::vec3& c, const Aabb& bounds, uint32_t mortonBits,
+                    MortonLattice lattice = MortonLattice::Box);
 // The seed's split level of adjacent keys: the first differing bit from the left, counted from 1 (1..3k),
 // or 3k + 1 + the first differing bit of the 32-bit indices i and i + 1 when the codes are equal.
 uint32_t mortonPairLevel(uint64_t code, uint64_t nextCode, uint32_t i, uint32_t mortonBits);

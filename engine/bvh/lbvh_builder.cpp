@@ -158,7 +158,8 @@ void LbvhBuilder::record(CommandRecorder& rec, const GpuSceneGeometry& geometry)
         m.morton.record(rec,
                         gpu::BvhMortonPush{m.header.address(), m.keys.address(), m.primIds.address(), n,
                                            options_.centroid == CentroidKind::BBox ? gpu::kBvhCentroidBBox
-                                                                                   : gpu::kBvhCentroidBarycenter},
+                                                                                   : gpu::kBvhCentroidBarycenter,
+                                           options_.lattice == MortonLattice::Cube ? 1u : 0u, 0},
                         texels);
         rec.barrier();
     }

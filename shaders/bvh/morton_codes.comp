@@ -1,7 +1,8 @@
 #version 460
 // bvh/morton, step 2: the Morton code of each triangle's centre point (the barycentre or the centre of its
 // box, the seed's two choices) on the 2^k lattice over the scene box scaled to the unit cube
-// (lib/morton.glsl has the seed's bit order), with the triangle id the sort carries along.
+// (lib/morton.glsl has the seed's bit order; or, by default, on cubic cells: MortonLattice), with the
+// triangle id the sort carries along.
 // Key layout (lib/morton.glsl, mortonLoadKey): 30-bit codes travel as one uint64_t per triangle, code in
 // the low word and triangle id in the high one, so the sort is keys-only and reads and writes one 8-byte
 // word per pair; 63-bit codes fill their own uint64_t and the ids go to primIds as the sort's values.
@@ -31,7 +32,7 @@ void main() {
     vec3 hi = max(max(a, b), c);
     // precise: the CPU reference evaluates (lo + hi) / 2 and (a + b + c) / 3 in the same order.
     precise vec3 centre = pc.centroidMode == kBvhCentroidBBox ? (lo + hi) * 0.5 : (a + b + c) / 3.0;
-    uint64_t code = mortonEncode(mortonLattice(centre, sceneLo, sceneHi));
+    uint64_t code = mortonEncode(mortonLattice(centre, sceneLo, sceneHi, pc.cubeLattice != 0u));
     if (kMortonBits == 30u) {
         Uint64Array(pc.keys).v[i] = code | (uint64_t(i) << 32);
     } else {

@@ -30,11 +30,14 @@ uint64_t mortonEncode(uvec3 q) {
 // 2^k - 1, with t = (c - lo) / (hi - lo) and t = 0 on a flat axis. `precise` keeps the compiler from
 // turning the division into a reciprocal multiply, so the CPU reference (engine/bvh/cpu_bvh) matches bit
 // for bit.
-uvec3 mortonLattice(vec3 c, vec3 lo, vec3 hi) {
+// With `cube` (MortonLattice::Cube) every axis uses the box's longest extent: cubic cells.
+uvec3 mortonLattice(vec3 c, vec3 lo, vec3 hi, bool cube) {
     const float cells = float(1u << kMortonAxisBits);
+    precise vec3 extents = hi - lo;
+    float longest = max(max(extents.x, extents.y), extents.z);
     uvec3 q;
     for (int a = 0; a < 3; ++a) {
-        precise float extent = hi[a] - lo[a];
+        float extent = cube ? longest : extents[a];
         precise float t = extent > 0.0 ? (c[a] - lo[a]) / extent : 0.0;
         precise float s = t * cells;
         q[a] = uint(clamp(s, 0.0, cells - 1.0));

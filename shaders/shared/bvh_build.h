@@ -66,6 +66,8 @@ struct BvhMortonPush {
     RtDeviceAddress primIds;  // out (63-bit codes): identity, the sort's values
     uint primCount;
     uint centroidMode;  // kBvhCentroidBarycenter or kBvhCentroidBBox
+    uint cubeLattice;   // 1: MortonLattice::Cube, 0: the seed's box lattice
+    uint pad0;
 };
 
 struct BvhSplitMarkersPush {
@@ -175,7 +177,7 @@ static_assert(sizeof(rt::gpu::BvhBox) == 32);
 static_assert(sizeof(rt::gpu::BvhBuildNode) == 24);
 static_assert(sizeof(rt::gpu::BvhBuildHeader) == 48);
 static_assert(sizeof(rt::gpu::BvhBoundsPush) == 16);
-static_assert(sizeof(rt::gpu::BvhMortonPush) == 32);
+static_assert(sizeof(rt::gpu::BvhMortonPush) == 40);
 static_assert(sizeof(rt::gpu::BvhSplitMarkersPush) == 24);
 static_assert(sizeof(rt::gpu::BvhSplitArgsPush) == 32);
 static_assert(sizeof(rt::gpu::BvhSplitUnpackPush) == 32);

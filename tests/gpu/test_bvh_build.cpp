@@ -64,15 +64,16 @@ struct GpuBuild {
 };
 
 // One builder per option set, reused across scenes (its buffers grow): pipelines are built once.
-std::map<std::tuple<int, uint32_t, int, uint32_t>, std::unique_ptr<LbvhBuilder>>& builderCache() {
-    static std::map<std::tuple<int, uint32_t, int, uint32_t>, std::unique_ptr<LbvhBuilder>> cache;
+std::map<std::tuple<int, uint32_t, int, uint32_t, int>, std::unique_ptr<LbvhBuilder>>& builderCache() {
+    static std::map<std::tuple<int, uint32_t, int, uint32_t, int>, std::unique_ptr<LbvhBuilder>> cache;
     return cache;
 }
 
 GpuBuild buildOnGpu(Context& ctx, const Soup& s, const BuildOptions& options) {
     GpuSceneGeometry geometry = GpuSceneGeometry::upload(ctx, s.positions, s.triangles);
     auto& slot = builderCache()[{static_cast<int>(options.builder), options.mortonBits,
-                                 static_cast<int>(options.centroid), options.maxLeafSize}];
+                                 static_cast<int>(options.centroid), options.maxLeafSize,
+                                 static_cast<int>(options.lattice)}];
     if (!slot) slot = std::make_unique<LbvhBuilder>(ctx, options);
     LbvhBuilder& builder = *slot;
     GpuProfiler profiler(ctx);
@@ -129,7 +130,9 @@ TEST_F(BvhBuildTest, SceneBoxCodesAndSortMatchTheCpu) {
     for (uint32_t bits : {30u, 63u}) {
         for (CentroidKind centroid : {CentroidKind::Barycenter, CentroidKind::BBox}) {
             SCOPED_TRACE(std::to_string(bits) + " bits, " + toString(centroid));
+            // The soup's box is not a cube: the two lattices give different codes.
             BuildOptions options{BuilderKind::Karras, bits, centroid};
+            options.lattice = bits == 30 ? MortonLattice::Box : MortonLattice::Cube;
             GpuBuild g = buildOnGpu(ctx(), s, options);
             CpuLbvh cpu = buildLbvhCpu(s.positions, s.triangles, options);
             for (int a = 0; a < 3; ++a) {
@@ -147,18 +150,23 @@ TEST_F(BvhBuildTest, CodesOnAnArbitraryBoxAreTheCpuCodesOfTheGpuBox) {
     // A box that is not a power of two: the codes follow from the scene box the GPU reduced.
     Soup s = randomSoup(20000, 2, 3.7f, false);
     for (glm::vec3& p : s.positions) p = p * glm::vec3(1.0f, 0.3f, 2.1f) - glm::vec3(5.0f, -1.0f, 0.25f);
-    BuildOptions options{BuilderKind::Karras, 63};
-    GpuBuild g = buildOnGpu(ctx(), s, options);
-    Aabb box{{fromOrderedKey(g.header.sceneMinKey[0]), fromOrderedKey(g.header.sceneMinKey[1]),
-              fromOrderedKey(g.header.sceneMinKey[2])},
-             {fromOrderedKey(g.header.sceneMaxKey[0]), fromOrderedKey(g.header.sceneMaxKey[1]),
-              fromOrderedKey(g.header.sceneMaxKey[2])}};
-    EXPECT_EQ(box, unionOf(triangleBoxes(s.positions, s.triangles)));
-    std::vector<glm::vec3> centres = triangleCentroids(s.positions, s.triangles, options.centroid);
-    for (size_t p = 0; p < g.sorted.codes.size(); ++p) {
-        ASSERT_EQ(g.sorted.codes[p], mortonCode(centres[g.sorted.primIds[p]], box, 63)) << "position " << p;
-        if (p > 0) {
-            ASSERT_LE(g.sorted.codes[p - 1], g.sorted.codes[p]);
+    for (MortonLattice lattice : {MortonLattice::Cube, MortonLattice::Box}) {
+        SCOPED_TRACE(toString(lattice));
+        BuildOptions options{BuilderKind::Karras, 63};
+        options.lattice = lattice;
+        GpuBuild g = buildOnGpu(ctx(), s, options);
+        Aabb box{{fromOrderedKey(g.header.sceneMinKey[0]), fromOrderedKey(g.header.sceneMinKey[1]),
+                  fromOrderedKey(g.header.sceneMinKey[2])},
+                 {fromOrderedKey(g.header.sceneMaxKey[0]), fromOrderedKey(g.header.sceneMaxKey[1]),
+                  fromOrderedKey(g.header.sceneMaxKey[2])}};
+        EXPECT_EQ(box, unionOf(triangleBoxes(s.positions, s.triangles)));
+        std::vector<glm::vec3> centres = triangleCentroids(s.positions, s.triangles, options.centroid);
+        for (size_t p = 0; p < g.sorted.codes.size(); ++p) {
+            ASSERT_EQ(g.sorted.codes[p], mortonCode(centres[g.sorted.primIds[p]], box, 63, lattice))
+                << "position " << p;
+            if (p > 0) {
+                ASSERT_LE(g.sorted.codes[p - 1], g.sorted.codes[p]);
+            }
         }
     }
 }

@@ -54,6 +54,24 @@ TEST(Morton, LatticeClampsAndHandlesFlatAxes) {
     EXPECT_EQ(mortonLattice({-1.0f, 5.0f, 9.0f}, flat, 30), glm::uvec3(0, 0, 1023));
 }
 
+// Cubic cells: every axis is measured in the longest extent, so a short axis uses fewer cells.
+TEST(Morton, CubeLatticeUsesTheLongestExtentOnEveryAxis) {
+    Aabb slab{glm::vec3(0.0f, 0.0f, 0.0f), glm::vec3(8.0f, 2.0f, 0.0f)};
+    EXPECT_EQ(mortonLattice({4.0f, 1.0f, 0.0f}, slab, 30, MortonLattice::Box), glm::uvec3(512, 512, 0));
+    EXPECT_EQ(mortonLattice({4.0f, 1.0f, 0.0f}, slab, 30, MortonLattice::Cube), glm::uvec3(512, 128, 0));
+    // The far corner: x reaches the last cell, y only the first quarter of the lattice.
+    EXPECT_EQ(mortonLattice({8.0f, 2.0f, 0.0f}, slab, 30, MortonLattice::Cube), glm::uvec3(1023, 256, 0));
+    // A cube box gives the same cells either way; a single point gives cell 0.
+    Aabb cube{glm::vec3(-1.0f), glm::vec3(1.0f)};
+    glm::vec3 p(0.3f, -0.7f, 0.9f);
+    EXPECT_EQ(mortonLattice(p, cube, 63, MortonLattice::Cube), mortonLattice(p, cube, 63, MortonLattice::Box));
+    Aabb point{glm::vec3(2.0f), glm::vec3(2.0f)};
+    EXPECT_EQ(mortonLattice(glm::vec3(2.0f), point, 30, MortonLattice::Cube), glm::uvec3(0));
+    EXPECT_EQ(parseMortonLattice("cube"), MortonLattice::Cube);
+    EXPECT_EQ(parseMortonLattice("box"), MortonLattice::Box);
+    EXPECT_THROW(parseMortonLattice("sphere"), std::invalid_argument);
+}
+
 // The cell of p at level L of the binary tree over the grid: level 1 halves z, 2 halves y, 3 halves x,
 // 4 halves z again, ... so after L levels axis a has been split s_a(L) times.
 glm::uvec3 treeCell(const glm::vec3& p, uint32_t level) {
