@@ -25,14 +25,17 @@ GpuSceneGeometry GpuSceneGeometry::upload(const Context& ctx, std::span<const gl
     if (positions.size() > UINT32_MAX || triangles.size() > (1u << 30))
         throw std::invalid_argument("scene geometry: " + std::to_string(triangles.size()) +
                                     " triangles are more than the BVH build supports (2^30)");
+    std::vector<uint8_t> used(positions.size(), 0);
     for (size_t i = 0; i < triangles.size(); ++i) {
         const glm::uvec3& t = triangles[i];
         if (t.x >= positions.size() || t.y >= positions.size() || t.z >= positions.size())
             throw std::invalid_argument("scene geometry: triangle " + std::to_string(i) +
                                         " names a vertex past the " + std::to_string(positions.size()) +
                                         " given");
+        used[t.x] = used[t.y] = used[t.z] = 1;
     }
     GpuSceneGeometry g;
+    g.everyVertexUsed = !positions.empty() && std::find(used.begin(), used.end(), 0) == used.end();
     g.vertexCount = static_cast<uint32_t>(positions.size());
     g.triangleCount = static_cast<uint32_t>(triangles.size());
     // At least one texel each, so that the views and the set are valid for an empty scene too.

@@ -29,6 +29,9 @@ struct GpuSceneGeometry {
     BindingSet texels;  // bind at set 0 of the passes that include lib/geometry_texels.glsl
     uint32_t vertexCount = 0;
     uint32_t triangleCount = 0;
+    // Every vertex is a corner of some triangle (true for loaded scenes, which compact their vertices): the
+    // scene box is then the vertices' box, which bvh/bounds reduces more cheaply.
+    bool everyVertexUsed = false;
 
     static GpuSceneGeometry upload(const Context& ctx, std::span<const glm::vec3> positions,
                                    std::span<const glm::uvec3> triangles);

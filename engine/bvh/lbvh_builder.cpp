@@ -150,7 +150,7 @@ void LbvhBuilder::record(CommandRecorder& rec, const GpuSceneGeometry& geometry)
         rec.fill(m.header, 0xFFFFFFFFu, offsetof(gpu::BvhBuildHeader, sceneMinKey), 16);
         rec.fill(m.header, 0u, offsetof(gpu::BvhBuildHeader, sceneMaxKey), 32);  // and the root fields
         rec.barrier();
-        m.bounds.record(rec, gpu::BvhBoundsPush{m.header.address(), n, 0}, texels);
+        m.bounds.record(rec, geometry, m.header.address());
         rec.barrier();
     }
     {

@@ -6,15 +6,20 @@
 namespace rt {
 
 BoundsPass::BoundsPass(const Context& ctx)
-    : geometryLayout_(ctx, geometryTexelBindings(), "bounds_pass/geometry-layout"),
-      pipeline_(ctx, PipelineDesc{"bvh/bounds", gpu::kBvhReduceWorkgroupSize, sizeof(gpu::BvhBoundsPush), {},
-                                  {geometryLayout_.layout()}}) {}
+    : geometryLayout_(ctx, geometryTexelBindings(), "bounds_pass/geometry-layout") {
+    for (uint32_t overVertices = 0; overVertices <= 1; ++overVertices)
+        pipelines_[overVertices] =
+            ComputePipeline(ctx, PipelineDesc{"bvh/bounds", gpu::kBvhReduceWorkgroupSize, sizeof(gpu::BvhBoundsPush),
+                                              {overVertices}, {geometryLayout_.layout()}});
+}
 
-void BoundsPass::record(CommandRecorder& rec, const gpu::BvhBoundsPush& push, VkDescriptorSet geometry) const {
-    rec.bind(pipeline_);
-    rec.bindSet(geometry);
+void BoundsPass::record(CommandRecorder& rec, const GpuSceneGeometry& geometry, VkDeviceAddress header) const {
+    const bool overVertices = geometry.everyVertexUsed;
+    gpu::BvhBoundsPush push{header, overVertices ? geometry.vertexCount : geometry.triangleCount, 0};
+    rec.bind(pipelines_[overVertices ? 1 : 0]);
+    rec.bindSet(geometry.texels.set());
     rec.push(push);
-    rec.dispatchThreads(push.primCount);
+    rec.dispatchThreads(push.count);
 }
 
 }  // namespace rt

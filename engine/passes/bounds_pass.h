@@ -9,6 +9,7 @@
 namespace rt {
 
 class CommandRecorder;
+struct GpuSceneGeometry;
 class Context;
 
 class BoundsPass {
@@ -16,12 +17,13 @@ public:
     explicit BoundsPass(const Context& ctx);
     // Binds, pushes and dispatches one thread per triangle; the caller owns the buffers, the barriers and the
     // timing scope.
-    // `geometry` is a GpuSceneGeometry::texels set (engine/bvh/gpu_scene_geometry.h).
-    void record(CommandRecorder& rec, const gpu::BvhBoundsPush& push, VkDescriptorSet geometry) const;
+    // Reduces geometry's scene box into the BvhBuildHeader at `header` (over its vertices when every vertex
+    // is used, else over its triangles).
+    void record(CommandRecorder& rec, const GpuSceneGeometry& geometry, VkDeviceAddress header) const;
 
 private:
     BindingSet geometryLayout_;  // only its layout: any GpuSceneGeometry::texels set matches it
-    ComputePipeline pipeline_;
+    ComputePipeline pipelines_[2];  // over triangles, over vertices
 };
 
 }  // namespace rt

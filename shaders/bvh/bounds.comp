@@ -5,8 +5,12 @@
 // Triangle boxes and centre points are not stored: bvh/morton and the leaf steps of the hierarchy passes
 // recompute them from the geometry texels (lib/geometry_texels.glsl), which on this machine costs less
 // than a 48-byte write here and the reads there (docs/bvh.md, "Round 2").
-// Contract: reads the geometry texels of triangles [0, primCount); atomically lowers header.sceneMinKey /
-// raises header.sceneMaxKey, which the caller has filled with 0xFFFFFFFF / 0 before.
+// When every vertex belongs to a triangle (GpuSceneGeometry::everyVertexUsed, true for loaded scenes), the
+// union of the triangles' boxes is the box of the vertices: specialization constant 2 then reduces over
+// the vertices, one sequential texel each instead of a triangle and three gathered vertices (bvh/bounds
+// 11.4 -> 4.7 ms at 1M triangles, docs/bvh.md).
+// Contract: reads the geometry texels of triangles (or vertices) [0, count); atomically lowers
+// header.sceneMinKey / raises header.sceneMaxKey, which the caller has filled with 0xFFFFFFFF / 0 before.
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_arithmetic : require
 #include "shared/bvh_build.h"
@@ -15,14 +19,19 @@
 #include "lib/geometry_texels.glsl"
 
 layout(push_constant, scalar) uniform Push { BvhBoundsPush pc; };
+layout(constant_id = 2) const bool kOverVertices = false;
 
 void main() {
     uint i = linearInvocationIndex();
     uvec3 minKey = uvec3(0xFFFFFFFFu);
     uvec3 maxKey = uvec3(0u);
-    if (i < pc.primCount) {
+    if (i < pc.count) {
         vec3 lo, hi;
-        geometryTriangleBox(i, lo, hi);
+        if (kOverVertices) {
+            lo = hi = geometryVertex(i);
+        } else {
+            geometryTriangleBox(i, lo, hi);
+        }
         minKey = orderedKeyFromVec3(lo);
         maxKey = orderedKeyFromVec3(hi);
     }

@@ -20,6 +20,8 @@ RT_GPU_CONST kBvhSpecMortonBits = 2u;
 // Specialization constant id 3 of bvh/lbvh_boxes (2 is the Morton width): 1 = memory barriers in divergent
 // code (all but llvmpipe).
 RT_GPU_CONST kBvhSpecDivergentBarriers = 3u;
+// bvh/bounds: id 2 = 1 reduces over the vertices instead of the triangles (every vertex referenced).
+RT_GPU_CONST kBvhSpecBoundsOverVertices = 2u;
 // bvh/lbvh_bottom_up: id 2 is the Morton width, 3 the divergent barriers, 4 = 1 with --max-leaf-size > 1.
 RT_GPU_CONST kBvhSpecBottomUpBarriers = 3u;
 RT_GPU_CONST kBvhSpecBottomUpCollapse = 4u;
@@ -56,7 +58,7 @@ struct BvhBuildHeader {
 // pass stores triangle boxes or centre points.
 struct BvhBoundsPush {
     RtDeviceAddress header;  // atomicMin/atomicMax into sceneMinKey/sceneMaxKey
-    uint primCount;
+    uint count;              // triangles, or vertices with specialization constant 2 (kBvhSpecBoundsOverVertices)
     uint pad0;
 };
 

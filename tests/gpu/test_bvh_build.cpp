@@ -146,6 +146,24 @@ TEST_F(BvhBuildTest, SceneBoxCodesAndSortMatchTheCpu) {
     }
 }
 
+// bvh/bounds reduces over the vertices only when every vertex is a triangle's corner; an unused vertex
+// far away must not widen the scene box.
+TEST_F(BvhBuildTest, SceneBoxIgnoresUnusedVertices) {
+    for (bool unusedVertex : {false, true}) {
+        SCOPED_TRACE(unusedVertex ? "one unused vertex" : "every vertex used");
+        Soup s = randomSoup(3000, 7, 2.5f, false);
+        if (unusedVertex) s.positions.push_back(glm::vec3(1000.0f, -1000.0f, 1000.0f));
+        EXPECT_EQ(GpuSceneGeometry::upload(ctx(), s.positions, s.triangles).everyVertexUsed, !unusedVertex);
+        GpuBuild g = buildOnGpu(ctx(), s, BuildOptions{});
+        Aabb expected = unionOf(triangleBoxes(s.positions, s.triangles));
+        for (int a = 0; a < 3; ++a) {
+            EXPECT_EQ(fromOrderedKey(g.header.sceneMinKey[a]), expected.lo[a]);
+            EXPECT_EQ(fromOrderedKey(g.header.sceneMaxKey[a]), expected.hi[a]);
+        }
+        EXPECT_EQ(g.sorted.codes, buildLbvhCpu(s.positions, s.triangles, BuildOptions{}).sorted.codes);
+    }
+}
+
 TEST_F(BvhBuildTest, CodesOnAnArbitraryBoxAreTheCpuCodesOfTheGpuBox) {
     // A box that is not a power of two: the codes follow from the scene box the GPU reduced.
     Soup s = randomSoup(20000, 2, 3.7f, false);
