@@ -49,7 +49,7 @@ layout(buffer_reference, std430, buffer_reference_align = 4) coherent buffer Wor
 uint64_t pack2(float a, float b) { return packUint2x32(uvec2(floatBitsToUint(a), floatBitsToUint(b))); }
 uint64_t pack2(float a, uint b) { return packUint2x32(uvec2(floatBitsToUint(a), b)); }
 
-// A box stored as (lo.xy, lo.z + w, hi.xy, hi.z + w) at 64-bit word w0: BvhBox and child slots alike.
+// A child slot's box, stored as (lo.xy, lo.z + index, hi.xy, hi.z + count) from 64-bit word w0.
 void loadBox(uint64_t base, uint w0, out vec3 lo, out vec3 hi) {
     Words64 w64 = Words64(base);
     Words32 w32 = Words32(base);

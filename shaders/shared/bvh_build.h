@@ -26,11 +26,6 @@ RT_GPU_CONST kBvhSpecBoundsOverVertices = 2u;
 RT_GPU_CONST kBvhSpecBottomUpBarriers = 3u;
 RT_GPU_CONST kBvhSpecBottomUpCollapse = 4u;
 
-// A triangle's box (w unused, 0).
-struct BvhBox {
-    vec4 lo;
-    vec4 hi;
-};
 
 // One inner node of the binary radix tree, indexed by a builder-specific id in [0, n - 2]:
 // the split list's builder uses the split position (root = wherever it falls); bvh/layout maps it to the
@@ -175,7 +170,6 @@ struct BvhCollapsePush {
 RT_GPU_END
 
 #ifdef __cplusplus
-static_assert(sizeof(rt::gpu::BvhBox) == 32);
 static_assert(sizeof(rt::gpu::BvhBuildNode) == 24);
 static_assert(sizeof(rt::gpu::BvhBuildHeader) == 48);
 static_assert(sizeof(rt::gpu::BvhBoundsPush) == 16);
@@ -190,7 +184,6 @@ static_assert(sizeof(rt::gpu::BvhCollapsePush) == 64);
 static_assert(sizeof(rt::gpu::BvhRootPush) == 48);
 static_assert(sizeof(rt::gpu::BvhBottomUpPush) == 80);
 #else
-layout(buffer_reference, scalar, buffer_reference_align = 16) buffer BvhBoxArray { BvhBox v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer BvhBuildNodeArray { BvhBuildNode v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 16) buffer BvhBuildHeaderRef { BvhBuildHeader h; };
 #endif
