@@ -49,7 +49,7 @@ constexpr uint32_t kLightPoints = 256;
 constexpr size_t kChunkRays = 2048;  // rays per work item of the 2-thread Embree runs
 constexpr float kTRelTolerance = 1e-3f;
 constexpr double kAgreementGoal = 0.999;
-const char* kLoopNames[] = {"while-while", "if-if", "speculative", "step-leaves"};
+const char* kLoopNames[] = {"while-while", "if-if", "speculative", "step-leaves", "packet"};
 
 
 // Runs fn(begin, end) over [0, n) in chunks on `threads` threads (dynamic, so slow chunks balance out).
@@ -219,6 +219,14 @@ public:
           gather_(ctx) {}
 
     int run() {
+        if (const char* loop = std::getenv("RENDERTOOL_BENCH_TRACE_LOOP")) {
+            auto it = std::find_if(std::begin(kLoopNames), std::end(kLoopNames),
+                                   [&](const char* name) { return std::strcmp(name, loop) == 0; });
+            if (it == std::end(kLoopNames))
+                throw std::runtime_error(std::string("RENDERTOOL_BENCH_TRACE_LOOP: unknown loop structure '") +
+                                         loop + "' (while-while, if-if, speculative, step-leaves or packet)");
+            loop_ = static_cast<uint32_t>(it - std::begin(kLoopNames));
+        }
         width_ = options_.quick ? 256 : 640;
         height_ = options_.quick ? 192 : 480;
         reporter_.header(
@@ -281,8 +289,9 @@ private:
         std::vector<glm::vec3> lights = trace::sampleLightPoints(scene, kLightPoints, kSeed);
         RaySet shadow{"shadow", trace::makeShadowRays(mesh, primary.rays, primaryHits, lights, kSeed), true};
 
-        auto optionsFor = [](const TraceGeometry& g) {
+        auto optionsFor = [this](const TraceGeometry& g) {
             TracePassOptions o;
+            o.loop = loop_;
             o.stackEntries = std::max(kDefaultTraceStackEntries, (g.stackEntries() + 15) / 16 * 16);
             return o;
         };
@@ -426,7 +435,7 @@ private:
             failed_ = true;
         }
         if (!full) return;
-        for (uint32_t loop = 0; loop <= gpu::kTraceLoopStepLeaves; ++loop) {
+        for (uint32_t loop = 0; loop <= gpu::kTraceLoopPacket; ++loop) {
             TracePassOptions o = passOptions;
             o.loop = loop;
             double ms = timeOurs(set, geometry, o, rays, results);
@@ -482,6 +491,7 @@ private:
     Reporter reporter_;
     TraceGatherPass gather_;
     uint32_t width_ = 0, height_ = 0;
+    uint32_t loop_ = kDefaultTraceLoop;  // the main figures' loop structure ($RENDERTOOL_BENCH_TRACE_LOOP)
     bool failed_ = false;
 };
 

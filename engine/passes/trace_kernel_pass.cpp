@@ -37,15 +37,24 @@ TraceKernelPass::TraceKernelPass(const Context& ctx, const std::string& shader, 
       shader_(shader) {
     if (options.stackEntries == 0)
         throw std::invalid_argument(shader + ": the stack needs at least one entry");
-    if (options.loop > gpu::kTraceLoopStepLeaves)
+    if (options.loop > gpu::kTraceLoopPacket)
         throw std::invalid_argument(shader + ": unknown loop structure " + std::to_string(options.loop));
     uint32_t subgroup = ctx.subgroupSize();
     if (options.workgroupSize % subgroup != 0)
         throw std::invalid_argument(shader + ": workgroup size " + std::to_string(options.workgroupSize) +
                                     " is not a multiple of the subgroup size " + std::to_string(subgroup));
-    // The stack beyond the register window lives in shared memory, one column per invocation.
+    // The stack beyond the register window lives in shared memory, one column per invocation. The
+    // packet loop keeps its one stack per subgroup in registers spread over the lanes instead.
+    const bool packet = options.loop == gpu::kTraceLoopPacket;
     uint32_t memoryEntries =
-        std::max(options.stackEntries, gpu::kTraceRegisterWindow + 1) - gpu::kTraceRegisterWindow;
+        packet ? 1 : std::max(options.stackEntries, gpu::kTraceRegisterWindow + 1) - gpu::kTraceRegisterWindow;
+    uint32_t packetRegisters = (options.stackEntries + subgroup - 1) / subgroup;
+    if (packet && packetRegisters > kMaxPacketStackRegisters)
+        throw std::runtime_error(shader + ": a packet traversal stack of " + std::to_string(options.stackEntries) +
+                                 " entries needs " + std::to_string(packetRegisters) +
+                                 " registers per lane at subgroup size " + std::to_string(subgroup) +
+                                 ", more than the " + std::to_string(kMaxPacketStackRegisters) +
+                                 " the packet loop unrolls; use another loop structure for this tree");
     uint32_t workgroup = options.workgroupSize;
     auto sharedBytes = [&](uint32_t wg) { return uint64_t{memoryEntries} * wg * 4; };
     while (sharedBytes(workgroup) > ctx.info().maxComputeSharedMemoryBytes && workgroup / 2 >= subgroup &&
@@ -60,7 +69,8 @@ TraceKernelPass::TraceKernelPass(const Context& ctx, const std::string& shader, 
     pipeline_ = ComputePipeline(ctx, PipelineDesc{shader,
                                                   workgroup,
                                                   sizeof(gpu::TracePush),
-                                                  {memoryEntries, options.statistics ? 1u : 0u, options.loop},
+                                                  {memoryEntries, options.statistics ? 1u : 0u, options.loop,
+                                                   std::max(packetRegisters, 1u)},
                                                   {layoutSet_.layout()}});
 }
 

@@ -25,6 +25,9 @@ inline constexpr uint32_t kDefaultTraceLoop = gpu::kTraceLoopSpeculative;
 // Trees deeper than this (long runs of equal Morton codes, degenerate input) need a pass built with their
 // own TraceGeometryView::stackEntries; record() refuses a tree that does not fit.
 inline constexpr uint32_t kDefaultTraceStackEntries = 64;
+// The packet loop (gpu::kTraceLoopPacket) unrolls its register stack: at most this many registers per
+// lane, i.e. stackEntries <= kMaxPacketStackRegisters * subgroup size.
+inline constexpr uint32_t kMaxPacketStackRegisters = 64;
 
 struct TracePassOptions {
     // Stack entries in all (kTraceRegisterWindow in registers, the rest in shared memory); must be >=

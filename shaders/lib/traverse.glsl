@@ -21,6 +21,7 @@
 //   if-if                                           7.04            1.12          2.27          2.43
 //   speculative (the default)                       7.25            1.44          2.90          2.90
 //   step-leaves                                     6.91            1.14          2.37          2.28
+// A fifth, kTraceLoopPacket (below), traverses the subgroup as one packet: 0.26-0.74x of speculative here.
 // A 4-wide copy of the tree (grandchildren per node, 8 texels, sorted children, block stack) halved the
 // node visits but ran at 0.50-1.02x of this loop (docs/trace.md, "A 4-wide node copy"): not kept.
 // Any-hit rays take the children in stored order instead of nearer first (round 3, docs/trace.md): shadow
@@ -50,6 +51,8 @@
 #extension GL_KHR_shader_subgroup_ballot : require
 #extension GL_KHR_shader_subgroup_vote : require
 #extension GL_KHR_shader_subgroup_arithmetic : require
+#extension GL_KHR_shader_subgroup_shuffle : require
+#extension GL_EXT_control_flow_attributes : require
 
 #include "shared/bvh_node.h"
 #include "shared/ray.h"
@@ -65,6 +68,7 @@ layout(set = RT_TRACE_SET, binding = 1) uniform samplerBuffer traceTriangles;  /
 layout(constant_id = 2) const uint kTraceStackSize = 56;      // kTraceSpecStackSize: shared entries per lane
 layout(constant_id = 3) const bool kTraceStatistics = false;  // kTraceSpecStatistics
 layout(constant_id = 4) const uint kTraceLoop = 2;            // kTraceSpecLoop
+layout(constant_id = 5) const uint kTracePacketRegisters = 8; // kTraceSpecPacketRegisters (packet loop only)
 
 const uint kTraceDone = 0xFFFFFFFFu;  // `node` once the stack is exhausted (= kBvhInvalidIndex)
 // Leaf ranges a lane may hold untested: one node step queues at most two, and the speculative loop lets a
@@ -211,10 +215,10 @@ void traceNodeStep(inout TraceState s, TraceRay r, const bool anyHit, inout Trac
 
 // The traversal core. `anyHit` is a constant at every call site, so each kernel keeps one branch.
 // `truncated`: the ray ended with work left (loop limiter) or a push did not fit.
-Hit traceRay(Ray ray, uint root, const bool anyHit, inout TraceCounters c, out bool truncated) {
+Hit traceRay(Ray ray, bool valid, uint root, const bool anyHit, inout TraceCounters c, out bool truncated) {
     TraceRay r = makeTraceRay(ray.originTMin.xyz, ray.directionTMax.xyz, ray.originTMin.w);
     TraceState s;
-    s.node = root;
+    s.node = valid ? root : kTraceDone;
     s.w0 = s.w1 = uvec4(0u);
     s.windowCount = 0u;
     s.memCount = 0u;
@@ -262,17 +266,147 @@ Hit traceRay(Ray ray, uint root, const bool anyHit, inout TraceCounters c, out b
             }
         }
     }
-    truncated = s.overflow || s.node != kTraceDone || s.queueLen > 0u;
+    truncated = valid && (s.overflow || s.node != kTraceDone || s.queueLen > 0u);
     return s.hit;
 }
 
-Hit traceClosestHit(Ray ray, uint root, inout TraceCounters c, out bool truncated) {
-    return traceRay(ray, root, false, c, truncated);
+// ---- Packet traversal (kTraceLoopPacket) ----
+// The subgroup's rays traverse together (the packets of Garanzha and Loop 2010, one subgroup each): one
+// node at a time, entered when any of them hits its box, so the node index, every control decision and
+// the stack are the same in all lanes. The stack lives in registers spread over the lanes (entry e in
+// lane e % kSubgroupSize of register e / kSubgroupSize; a push or pop is kTracePacketRegisters selects and
+// one shuffle, never an indexed array access); the votes are xor-shuffle butterflies. Leaf triangles are
+// tested as soon as their leaf is hit, nearer leaf first, by every lane. The closest hit does not depend
+// on the visiting order, so results equal the per-ray loops' up to ties between triangles at exactly the
+// same t.
+// The price is visiting the union of the nodes the packet's rays need, which is small only for coherent
+// rays: on lavapipe (rendertool-bench trace --quick, paired runs, docs/trace.md "Packet traversal") it ran
+// at 0.26-0.74x the speculative loop on every ray set, with 1.1-2.4x the node visits per ray for primary
+// rays and 2-4x for diffuse and shadow rays, while an iteration cost about what a per-ray one does. It is
+// here for ray-sorted batches and wide-SIMD devices, where it is to be measured, not assumed.
+// Measured and not kept: one texelFetch per node with lane l fetching texel l % 4 and subgroupBroadcast
+// handing the texels out (0.5x: llvmpipe's broadcasts of a vec4 cost more than three fetches of a
+// texel every lane wants), subgroupAny / subgroupAdd instead of the butterflies (no difference).
+
+// The packet's decisions: an OR and a sum over all lanes by xor butterflies.
+bool tracePacketAny(bool value) {
+    uint x = value ? 1u : 0u;
+    [[unroll]] for (uint m = 1u; m < kSubgroupSize; m <<= 1u) x |= subgroupShuffleXor(x, m);
+    return x != 0u;
+}
+
+int tracePacketSum(int value) {
+    [[unroll]] for (uint m = 1u; m < kSubgroupSize; m <<= 1u) value += subgroupShuffleXor(value, m);
+    return value;
+}
+
+// Statistics: one iteration for every lane, `useful` lanes counted as active (their ray needed the step).
+void traceCountPacketIteration(inout TraceCounters c, bool leafLoop, bool useful) {
+    if (!kTraceStatistics) return;
+    uint lanes = uint(tracePacketSum(useful ? 1 : 0));
+    c.iterations += useful ? 1u : 0u;
+    if (gl_SubgroupInvocationID == 0u) {
+        if (leafLoop) {
+            c.leafIterations++;
+            c.leafActiveLanes += lanes;
+        } else {
+            c.nodeIterations++;
+            c.nodeActiveLanes += lanes;
+        }
+    }
+}
+
+Hit tracePacket(Ray ray, bool valid, uint root, const bool anyHit, inout TraceCounters c, out bool truncated) {
+    TraceRay r = makeTraceRay(ray.originTMin.xyz, ray.directionTMax.xyz, ray.originTMin.w);
+    Hit hit = Hit(ray.directionTMax.w, kHitMiss, vec2(0.0));
+    bool live = valid;  // the lane's ray still needs traversal (any-hit: until it finds an occluder)
+    uint node = tracePacketAny(live) ? root : kTraceDone;
+    uint stack[kTracePacketRegisters];
+    [[unroll]] for (uint j = 0u; j < kTracePacketRegisters; ++j) stack[j] = 0u;
+    uint depth = 0u;  // entries on the stack
+    bool overflow = false;
+    const uint capacity = kTracePacketRegisters * kSubgroupSize;
+    uint lane = gl_SubgroupInvocationID;
+
+    while (node != kTraceDone) {
+        vec4 lmin, lmax, rmin, rmax;
+        int base = int(node * kTraceTexelsPerNode);
+        lmin = texelFetch(traceNodes, base);
+        lmax = texelFetch(traceNodes, base + 1);
+        rmin = texelFetch(traceNodes, base + 2);
+        rmax = texelFetch(traceNodes, base + 3);
+        float tl = intersectBox(r, lmin.xyz, lmax.xyz, hit.t);
+        float tr = intersectBox(r, rmin.xyz, rmax.xyz, hit.t);
+        bool hitL = live && tl != kTraceMissed;
+        bool hitR = live && tr != kTraceMissed;
+        if (kTraceStatistics && live) c.nodes++;
+        traceCountPacketIteration(c, false, hitL || hitR);
+        uint idxL = floatBitsToUint(lmin.w), cntL = floatBitsToUint(lmax.w);
+        uint idxR = floatBitsToUint(rmin.w), cntR = floatBitsToUint(rmax.w);
+        // The side more of the packet's rays reach first goes first; any-hit keeps the stored order.
+        bool leftFirst = anyHit || tracePacketSum(hitL && (!hitR || tl <= tr) ? 1 : (hitR ? -1 : 0)) >= 0;
+        bool anyL = tracePacketAny(hitL), anyR = tracePacketAny(hitR);
+        bool anyA = leftFirst ? anyL : anyR, anyB = leftFirst ? anyR : anyL;
+        bool hitA = leftFirst ? hitL : hitR, hitB = leftFirst ? hitR : hitL;
+        uint idxA = leftFirst ? idxL : idxR, cntA = leftFirst ? cntL : cntR;
+        uint idxB = leftFirst ? idxR : idxL, cntB = leftFirst ? cntR : cntL;
+
+        // Leaf children: their triangles now, nearer leaf first.
+        uint leafA = anyA ? cntA : 0u, leafB = anyB ? cntB : 0u;
+        for (uint k = 0u; k < leafA + leafB; ++k) {
+            bool inA = k < leafA;
+            traceCountPacketIteration(c, true, inA ? hitA : hitB);
+            int triangle = int((inA ? idxA + k : idxB + (k - leafA)) * kTraceTexelsPerTriangle);
+            vec4 t0 = texelFetch(traceTriangles, triangle);
+            vec4 t1 = texelFetch(traceTriangles, triangle + 1);
+            vec4 t2 = texelFetch(traceTriangles, triangle + 2);
+            if (kTraceStatistics && live) c.triangles++;
+            float t;
+            vec2 bary;
+            bool found = live && intersectTriangle(r, t0.xyz, t1.xyz, t2.xyz, hit.t, t, bary);
+#ifdef RT_TRACE_ALPHA_HOOK
+            if (found && (floatBitsToUint(t1.w) & kTraceTriangleAlphaMasked) != 0u)
+                found = traceAlphaAccepts(floatBitsToUint(t0.w), bary);
+#endif
+            if (found) hit = Hit(t, floatBitsToUint(t0.w), bary);
+            if (anyHit && found) live = false;
+        }
+
+        // Inner children: visit the first, push the second; with neither, pop.
+        bool innerA = anyA && cntA == 0u, innerB = anyB && cntB == 0u;
+        bool push = innerA && innerB;
+        bool fits = depth < capacity;
+        uint at = push ? depth : depth - 1u;  // the entry pushed or popped
+        uint reg = at / kSubgroupSize, slot = at % kSubgroupSize;
+        bool pushHere = push && fits && lane == slot;
+        uint popped = stack[0];
+        [[unroll]] for (uint j = 0u; j < kTracePacketRegisters; ++j) {
+            popped = j == reg ? stack[j] : popped;
+            stack[j] = (pushHere && j == reg) ? idxB : stack[j];
+        }
+        popped = subgroupShuffle(popped, slot);
+        overflow = overflow || (push && !fits);
+        bool pop = !innerA && !innerB;
+        uint next = innerA ? idxA : (innerB ? idxB : (depth > 0u ? popped : kTraceDone));
+        depth = push ? (fits ? depth + 1u : depth) : (pop && depth > 0u ? depth - 1u : depth);
+        // Any-hit: the packet ends when every ray has found an occluder.
+        node = anyHit && !tracePacketAny(live) ? kTraceDone : next;
+    }
+    truncated = valid && (overflow || (node != kTraceDone));
+    return hit;
+}
+
+// Every lane of the subgroup calls these, in uniform control flow, as the packet loop needs all of them.
+// `valid` false: the lane holds no ray (past the end of a batch); its result means nothing.
+Hit traceClosestHit(Ray ray, bool valid, uint root, inout TraceCounters c, out bool truncated) {
+    if (kTraceLoop == kTraceLoopPacket) return tracePacket(ray, valid, root, false, c, truncated);
+    return traceRay(ray, valid, root, false, c, truncated);
 }
 
 // The first hit found within (tMin, tMax) ends the ray: its triangle id, or kHitMiss.
-uint traceAnyHit(Ray ray, uint root, inout TraceCounters c, out bool truncated) {
-    return traceRay(ray, root, true, c, truncated).triangle;
+uint traceAnyHit(Ray ray, bool valid, uint root, inout TraceCounters c, out bool truncated) {
+    if (kTraceLoop == kTraceLoopPacket) return tracePacket(ray, valid, root, true, c, truncated).triangle;
+    return traceRay(ray, valid, root, true, c, truncated).triangle;
 }
 
 // Statistics epilogue, in uniform control flow (every lane of the subgroup, traced or not): sums the

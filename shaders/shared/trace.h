@@ -38,6 +38,9 @@ RT_GPU_CONST kTraceLoopWhileWhile = 0u;   // node loop until this lane holds a l
 RT_GPU_CONST kTraceLoopIfIf = 1u;         // one flat loop: each iteration one node step or one triangle
 RT_GPU_CONST kTraceLoopSpeculative = 2u;  // node loop until every lane holds a leaf, then a triangle loop
 RT_GPU_CONST kTraceLoopStepLeaves = 3u;   // one node step, then the triangles of the leaves it hit
+RT_GPU_CONST kTraceLoopPacket = 4u;       // the subgroup traverses as one packet (one node at a time for all
+                                          // its rays), for coherent or sorted rays; lib/traverse.glsl
+RT_GPU_CONST kTraceSpecPacketRegisters = 5u;  // packet loop: stack registers per lane (entries / subgroup size)
 
 // One push block for the closest-hit and the any-hit kernel.
 struct TracePush {

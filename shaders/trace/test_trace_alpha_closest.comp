@@ -15,9 +15,13 @@ layout(push_constant, scalar) uniform Push { TracePush pc; };
 void main() {
     uint i = linearInvocationIndex();
     TraceCounters c = traceCountersZero();
-    if (i < pc.rayCount) {
-        bool truncated;
-        HitArray(pc.hits).v[i] = traceClosestHit(RayArray(pc.rays).v[i], pc.rootIndex, c, truncated);
+    bool valid = i < pc.rayCount;
+    Ray ray = Ray(vec4(0.0), vec4(0.0, 0.0, 1.0, 0.0));
+    if (valid) ray = RayArray(pc.rays).v[i];
+    bool truncated;
+    Hit result = traceClosestHit(ray, valid, pc.rootIndex, c, truncated);
+    if (valid) {
+        HitArray(pc.hits).v[i] = result;
         if (truncated && pc.truncated != 0) atomicAdd(UintArray(pc.truncated).v[0], 1u);
     }
 }

@@ -15,9 +15,12 @@ void main() {
     uint count = pc.rayCount;
     if (pc.rayCountAddress != 0) count = min(count, UintArray(pc.rayCountAddress).v[0]);
     TraceCounters c = traceCountersZero();
-    if (i < count) {
-        bool truncated;
-        Hit hit = traceClosestHit(loadRayWords(pc.rays, i), pc.rootIndex, c, truncated);
+    bool valid = i < count;
+    Ray ray = Ray(vec4(0.0), vec4(0.0, 0.0, 1.0, 0.0));
+    if (valid) ray = loadRayWords(pc.rays, i);
+    bool truncated;
+    Hit hit = traceClosestHit(ray, valid, pc.rootIndex, c, truncated);
+    if (valid) {
         storeHitWords(pc.hits, i, hit);
         if (truncated && pc.truncated != 0) atomicAdd(UintArray(pc.truncated).v[0], 1u);
         if (kTraceStatistics)

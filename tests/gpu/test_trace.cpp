@@ -75,13 +75,14 @@ TEST_P(TraceLoopTest, AnyHitAgreesWithClosestHitAboutHitOrMiss) {
 }
 
 std::string loopName(const ::testing::TestParamInfo<uint32_t>& info) {
-    const char* names[] = {"WhileWhile", "IfIf", "Speculative", "StepLeaves"};
+    const char* names[] = {"WhileWhile", "IfIf", "Speculative", "StepLeaves", "Packet"};
     return names[info.param];
 }
 
 INSTANTIATE_TEST_SUITE_P(Loops, TraceLoopTest,
                          ::testing::Values(gpu::kTraceLoopWhileWhile, gpu::kTraceLoopIfIf,
-                                           gpu::kTraceLoopSpeculative, gpu::kTraceLoopStepLeaves),
+                                           gpu::kTraceLoopSpeculative, gpu::kTraceLoopStepLeaves,
+                                           gpu::kTraceLoopPacket),
                          loopName);
 
 // A 16 x 16 grid of unit squares in the z = 0 plane, each two triangles sharing a diagonal, plus a

@@ -96,6 +96,14 @@ TEST_F(TraceRobustnessTest, DeepTreeGetsAStackSizedFromItsDepth) {
     for (const gpu::Hit& h : got.hits) EXPECT_GE(h.triangle, 2 * 299u);  // the top quad
     test::GpuTraceResult any = test::traceAnyOnGpu(ctx(), geometry, rays, deep);
     for (uint32_t occluder : any.occluders) EXPECT_NE(occluder, gpu::kHitMiss);
+    // The packet loop's stack is registers spread over the lanes: 298 entries are 38 of them at 8 lanes.
+    TracePassOptions packet = deep;
+    packet.loop = gpu::kTraceLoopPacket;
+    test::GpuTraceResult packetGot = test::traceClosestOnGpu(ctx(), geometry, rays, packet);
+    EXPECT_EQ(packetGot.truncated, 0u);
+    EXPECT_EQ(test::describeHitMismatches(packetGot.hits, want, rays), "");
+    test::GpuTraceResult packetAny = test::traceAnyOnGpu(ctx(), geometry, rays, packet);
+    for (uint32_t occluder : packetAny.occluders) EXPECT_NE(occluder, gpu::kHitMiss);
 }
 
 TEST_F(TraceRobustnessTest, AWrongDepthBoundIsCountedNotCorrupting) {
@@ -129,6 +137,13 @@ TEST_F(TraceRobustnessTest, AWrongDepthBoundIsCountedNotCorrupting) {
     // Vertical rays from above need 298 entries; the pass has 64: every one of them is reported.
     std::vector<gpu::Ray> down = raysDownTheStack(200, 301.0f, 3, /* slope = */ 0.0f);
     EXPECT_EQ(test::traceClosestOnGpu(ctx(), geometry, down).truncated, down.size());
+    // The packet loop's register stack overflows the same way and counts every ray of the packet.
+    TracePassOptions packet;
+    packet.loop = gpu::kTraceLoopPacket;
+    test::GpuTraceResult packetFine = test::traceClosestOnGpu(ctx(), geometry, up, packet);
+    EXPECT_EQ(packetFine.truncated, 0u);
+    EXPECT_EQ(test::describeHitMismatches(packetFine.hits, test::bruteForceClosestAll(mesh, up), up), "");
+    EXPECT_EQ(test::traceClosestOnGpu(ctx(), geometry, down, packet).truncated, down.size());
 }
 
 TEST_F(TraceRobustnessTest, LoopLimiterEndingATraversalIsCounted) {
