@@ -19,20 +19,6 @@ find_package(OpenEXR CONFIG REQUIRED)
 find_package(TinyGLTF CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 
-# The git commit is baked in at configure time so --version and every report can name it.
-execute_process(COMMAND git rev-parse --short=12 HEAD
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE RT_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT RT_GIT_COMMIT)
-    set(RT_GIT_COMMIT "unknown")
-endif()
-execute_process(COMMAND git status --porcelain --untracked-files=no
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE RT_GIT_DIRTY OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(RT_GIT_DIRTY)
-    string(APPEND RT_GIT_COMMIT "-dirty")
-endif()
-
 # Warnings live in one interface target so every project target gets the same set.
 add_library(rt_warnings INTERFACE)
 target_compile_options(rt_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wno-missing-field-initializers)
