@@ -79,8 +79,9 @@ float intersectBox(TraceRay r, vec3 boxMin, vec3 boxMax, float tMax) {
 // they are exact negatives and a ray through the edge hits at least one of them. `precise` forbids the
 // compiler from fusing a*b - c*d into an fma in one triangle and not the other, which would break that.
 // (The paper's double-precision fallback for U, V or W == 0 only decides ties between the two triangles;
-// both report a hit then, so it is left out.) Hits count for tMin < t < tMax; t = T / det,
-// barycentrics (b1, b2) = (V, W) / det weight v1 and v2.
+// both report a hit then, so it is left out.) Candidates are tMin < t <= tMax, so that the caller can
+// break a tie at its current tMax (traceAcceptsHit); t = T / det, barycentrics (b1, b2) = (V, W) / det
+// weight v1 and v2.
 bool intersectTriangle(TraceRay r, vec3 v0, vec3 v1, vec3 v2, float tMax, out float t, out vec2 barycentrics) {
     uint kx = r.axes.x, ky = r.axes.y, kz = r.axes.z;
     precise vec3 a = v0 - r.origin;
@@ -107,7 +108,7 @@ bool intersectTriangle(TraceRay r, vec3 v0, vec3 v1, vec3 v2, float tMax, out fl
     precise float invDet = 1.0 / det;
     t = T * invDet;
     barycentrics = vec2(v * invDet, w * invDet);
-    return t > r.tMin && t < tMax;
+    return t > r.tMin && t <= tMax;
 }
 
 #endif

@@ -136,6 +136,15 @@ void traceQueuePush(inout TraceState s, bool hasA, uvec2 a, bool hasB, uvec2 b) 
     s.queueLen += uint(hasA) + uint(hasB);
 }
 
+// Whether a candidate of intersectTriangle (t <= the current best's t) becomes the closest hit: nearer, or
+// as near with a smaller triangle id. The id decides ties (a ray through an edge or vertex that several
+// triangles share), so the closest hit is the same whatever order traversal meets the triangles in: for
+// every loop structure, every tree and every batch order (ray sorting must not change the image).
+// Against no hit yet (triangle kHitMiss) the range stays open: t = tMax is not a hit.
+bool traceAcceptsHit(float t, uint triangle, Hit best) {
+    return t < best.t || (best.triangle != kHitMiss && triangle < best.triangle);
+}
+
 // Tests the next queued triangle. Returns true when it was hit (for any-hit: the ray is finished).
 bool traceTriangleStep(inout TraceState s, TraceRay r, inout TraceCounters c) {
     int base = int(s.q0.x * kTraceTexelsPerTriangle);
@@ -153,7 +162,8 @@ bool traceTriangleStep(inout TraceState s, TraceRay r, inout TraceCounters c) {
     s.queueLen -= rangeDone ? 1u : 0u;
     float t;
     vec2 bary;
-    bool hit = intersectTriangle(r, t0.xyz, t1.xyz, t2.xyz, s.hit.t, t, bary);
+    bool hit = intersectTriangle(r, t0.xyz, t1.xyz, t2.xyz, s.hit.t, t, bary) &&
+               traceAcceptsHit(t, floatBitsToUint(t0.w), s.hit);
 #ifdef RT_TRACE_ALPHA_HOOK
     if (hit && (floatBitsToUint(t1.w) & kTraceTriangleAlphaMasked) != 0u)
         hit = traceAlphaAccepts(floatBitsToUint(t0.w), bary);
@@ -277,8 +287,7 @@ Hit traceRay(Ray ray, bool valid, uint root, const bool anyHit, inout TraceCount
 // lane e % kSubgroupSize of register e / kSubgroupSize; a push or pop is kTracePacketRegisters selects and
 // one shuffle, never an indexed array access); the votes are xor-shuffle butterflies. Leaf triangles are
 // tested as soon as their leaf is hit, nearer leaf first, by every lane. The closest hit does not depend
-// on the visiting order, so results equal the per-ray loops' up to ties between triangles at exactly the
-// same t.
+// on the visiting order (traceAcceptsHit breaks ties by triangle id), so results equal the per-ray loops'.
 // The price is visiting the union of the nodes the packet's rays need, which is small only for coherent
 // rays: on lavapipe (rendertool-bench trace --quick, paired runs, docs/trace.md "Packet traversal") it ran
 // at 0.26-0.74x the speculative loop on every ray set, with 1.1-2.4x the node visits per ray for primary
@@ -363,7 +372,8 @@ Hit tracePacket(Ray ray, bool valid, uint root, const bool anyHit, inout TraceCo
             if (kTraceStatistics && live) c.triangles++;
             float t;
             vec2 bary;
-            bool found = live && intersectTriangle(r, t0.xyz, t1.xyz, t2.xyz, hit.t, t, bary);
+            bool found = live && intersectTriangle(r, t0.xyz, t1.xyz, t2.xyz, hit.t, t, bary) &&
+                         traceAcceptsHit(t, floatBitsToUint(t0.w), hit);
 #ifdef RT_TRACE_ALPHA_HOOK
             if (found && (floatBitsToUint(t1.w) & kTraceTriangleAlphaMasked) != 0u)
                 found = traceAlphaAccepts(floatBitsToUint(t0.w), bary);

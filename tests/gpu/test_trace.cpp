@@ -143,6 +143,31 @@ TEST_F(TraceTest, AxisAlignedRaysAndZeroDirectionComponents) {
     EXPECT_GT(required, rays.size() / 2);
 }
 
+TEST_F(TraceTest, TiesGoToTheSmallestTriangleIdWhateverTheTreeAndLoop) {
+    // Rays down through the grid's vertices and edges hit 2 to 8 triangles at exactly the same t. The
+    // closest hit must not depend on the order traversal meets them in: the smallest id wins (as in the
+    // brute force, which tries triangles in id order), on differently shaped trees and in every loop.
+    TestMesh mesh = gridScene();
+    std::vector<gpu::Ray> rays;
+    for (float x = -1.75f; x <= 1.75f; x += 0.125f)
+        for (float y = -1.75f; y <= 1.75f; y += 0.125f)
+            rays.push_back({glm::vec4(x, y, 3.0f, 0.0f), glm::vec4(0.0f, 0.0f, -1.0f, kInf)});
+    std::vector<gpu::Hit> want = test::bruteForceClosestAll(mesh, rays);
+    for (uint32_t leafSize : {1u, 2u, 7u}) {
+        TraceGeometry geometry = test::makeGeometry(ctx(), mesh, test::buildMedianBvh(mesh, leafSize));
+        for (uint32_t loop : {gpu::kTraceLoopWhileWhile, gpu::kTraceLoopIfIf, gpu::kTraceLoopSpeculative,
+                              gpu::kTraceLoopStepLeaves, gpu::kTraceLoopPacket}) {
+            TracePassOptions options;
+            options.loop = loop;
+            test::GpuTraceResult got = test::traceClosestOnGpu(ctx(), geometry, rays, options);
+            uint32_t differ = 0;
+            for (size_t i = 0; i < rays.size(); ++i)
+                differ += got.hits[i].triangle != want[i].triangle || got.hits[i].t != want[i].t;
+            EXPECT_EQ(differ, 0u) << "leaf size " << leafSize << ", loop " << loop;
+        }
+    }
+}
+
 TEST_F(TraceTest, RaysStartingOnASurface) {
     TestMesh mesh = mixedScene();
     test::TestBvh bvh = test::buildMedianBvh(mesh, 4);
