@@ -103,9 +103,11 @@ CliParseResult parseCommandLine(int argc, char** argv, CliOptions& o) {
     app.add_option("--spp", o.samplesPerPixel, "Samples per pixel")->group(rendering)->check(CLI::Range(1u, 65536u));
     app.add_option("--seed", o.seed, "Random seed; the same seed gives the same image")->group(rendering);
 
-    app.add_option("--bvh", o.bvhBuilder, "BVH builder: karras (Karras 2012) or split-list (the seed's method)")
+    app.add_option("--bvh", o.bvhBuilder,
+                   "BVH builder: karras (Karras 2012), split-list (the seed's method) or ploc (Meister & Bittner "
+                   "2018: about SAH quality)")
         ->group(rendering)
-        ->check(CLI::IsMember({"karras", "split-list"}));
+        ->check(CLI::IsMember({"karras", "split-list", "ploc"}));
     app.add_option("--morton-bits", o.mortonBits, "Morton code width: 30 (k = 10) or 63 (k = 21)")
         ->group(rendering)
         ->check(CLI::IsMember({"30", "63"}));

@@ -226,7 +226,8 @@ GpuResult buildGpu(const Context& ctx, const GpuSceneGeometry& geometry, const B
 }
 
 std::string configName(const BuildOptions& o) {
-    return (o.builder == BuilderKind::Karras ? "karras" : "split") + std::to_string(o.mortonBits) +
+    const char* builder = o.builder == BuilderKind::Karras ? "karras" : o.builder == BuilderKind::Ploc ? "ploc" : "split";
+    return builder + std::to_string(o.mortonBits) +
            (o.centroid == CentroidKind::Barycenter ? "-barycenter" : "") +
            (o.lattice == MortonLattice::Box ? "-box" : "");
 }
@@ -285,7 +286,8 @@ private:
                                              {BuilderKind::Karras, 30, CentroidKind::Barycenter},
                                              {BuilderKind::Karras, 30, CentroidKind::BBox, 1, MortonLattice::Box},
                                              {BuilderKind::SplitList, 30},
-                                             {BuilderKind::SplitList, 63}};
+                                             {BuilderKind::SplitList, 63},
+                                             {BuilderKind::Ploc, 30}};
         // RENDERTOOL_BENCH_BVH_CONFIGS=karras30,split30 limits the GPU builds to those configurations.
         const char* only = std::getenv("RENDERTOOL_BENCH_BVH_CONFIGS");
         std::string wanted = ",";  // appended piecewise: GCC 12 warns (-Wrestrict) on "," + s + ","

@@ -5,8 +5,8 @@
 // threads, rtcIntersect8/16 / rtcOccluded8/16 on 2 threads. Checks that the hits agree, prints Mrays/s,
 // our ratio to Embree's rtcIntersect1 on 2 threads (the goal on lavapipe: >= 0.5) and, from a separate
 // statistics run, nodes and triangles per ray and the SIMD utilization of the traversal loops.
-// Our trees: the GPU LBVH (engine/bvh/lbvh_builder, Karras, 30-bit codes, one triangle per leaf) and the
-// CPU binned-SAH reference (one triangle per leaf); Embree builds its own (default quality). Without
+// Our trees: the GPU LBVH (engine/bvh/lbvh_builder, Karras, 30-bit codes, one triangle per leaf), the GPU
+// PLOC tree (--bvh ploc) and the CPU binned-SAH reference (one triangle per leaf); Embree builds its own (default quality). Without
 // --quick, every loop structure is timed as well (on the LBVH).
 #include "app/bench/bench_trace.h"
 
@@ -268,13 +268,17 @@ private:
         std::string name = file.parent_path().filename().string();
         trace::TriangleMesh mesh{scene.positions, scene.triangles};
 
-        // Our trees: the GPU LBVH the renderer builds, and the CPU binned-SAH reference builder's (one
-        // triangle per leaf) to show what tree quality is worth.
+        // Our trees: the GPU LBVH the renderer builds, the GPU PLOC tree (--bvh ploc), and the CPU
+        // binned-SAH reference builder's (one triangle per leaf) to show what tree quality is worth.
         GpuSceneGeometry gpuScene = GpuSceneGeometry::upload(ctx_, scene);
         LbvhBuilder builder(ctx_, BuildOptions{});
         builder.record(rec_, gpuScene);
         rec_.barrier();
         TraceGeometry lbvh(ctx_, rec_, gather_, traceGpuBvh(builder.bvh(), gpuScene));
+        LbvhBuilder plocBuilder(ctx_, BuildOptions{BuilderKind::Ploc});
+        plocBuilder.record(rec_, gpuScene);
+        rec_.barrier();
+        TraceGeometry ploc(ctx_, rec_, gather_, traceGpuBvh(plocBuilder.bvh(), gpuScene));
         rec_.submitAndWait();
         BvhHost sahTree = buildBinnedSahCpu(triangleBoxes(scene.positions, scene.triangles));
         TraceGeometry sah(ctx_, scene.positions, scene.triangles,
@@ -301,6 +305,7 @@ private:
             EmbreeResults e = timeEmbree(*set, embree);
             benchSet(name + "/" + set->name + " lbvh" + tris, *set, lbvh, e, optionsFor(lbvh),
                      !options_.quick);
+            benchSet(name + "/" + set->name + " ploc" + tris, *set, ploc, e, optionsFor(ploc), false);
             benchSet(name + "/" + set->name + " sah" + tris, *set, sah, e, optionsFor(sah), false);
         }
     }

@@ -13,6 +13,7 @@ namespace rt {
 enum class BuilderKind {
     SplitList,  // the seed's split-list construction: markers, compaction, stable sort by level
     Karras,     // Karras 2012's radix tree, built bottom-up as Apetrei 2014 (one thread per leaf)
+    Ploc,       // Meister & Bittner 2018's locally-ordered clustering over the sorted codes (SAH quality)
 };
 
 enum class CentroidKind {
@@ -44,7 +45,8 @@ struct BuildOptions {
 inline BuilderKind parseBuilderKind(std::string_view text) {
     if (text == "split-list") return BuilderKind::SplitList;
     if (text == "karras") return BuilderKind::Karras;
-    throw std::invalid_argument("--bvh must be split-list or karras, not '" + std::string(text) + "'");
+    if (text == "ploc") return BuilderKind::Ploc;
+    throw std::invalid_argument("--bvh must be split-list, karras or ploc, not '" + std::string(text) + "'");
 }
 
 inline uint32_t parseMortonBits(std::string_view text) {
@@ -79,7 +81,12 @@ inline uint32_t parseMaxLeafSize(std::string_view text) {
 }
 
 inline std::string toString(BuilderKind kind) {
-    return kind == BuilderKind::SplitList ? "split-list" : "karras";
+    switch (kind) {
+        case BuilderKind::SplitList: return "split-list";
+        case BuilderKind::Karras: return "karras";
+        case BuilderKind::Ploc: return "ploc";
+    }
+    return "unknown";
 }
 inline std::string toString(CentroidKind kind) {
     return kind == CentroidKind::BBox ? "bbox" : "barycenter";
@@ -94,6 +101,9 @@ inline void validate(const BuildOptions& options) {
         throw std::invalid_argument("--morton-bits must be 30 or 63");
     if (options.maxLeafSize < 1 || options.maxLeafSize > 64)
         throw std::invalid_argument("--max-leaf-size must be in 1..64");
+    // The collapse turns a subtree into a range of the sorted order; PLOC's subtrees are not ranges.
+    if (options.builder == BuilderKind::Ploc && options.maxLeafSize > 1)
+        throw std::invalid_argument("--max-leaf-size above 1 needs --bvh karras or split-list, not ploc");
 }
 
 }  // namespace rt

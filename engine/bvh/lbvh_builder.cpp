@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "engine/bvh/gpu_scene_geometry.h"
+#include "engine/bvh/ploc_hierarchy.h"
 #include "engine/bvh/split_list_hierarchy.h"
 #include "engine/passes/bounds_pass.h"
 #include "engine/passes/lbvh_bottom_up_pass.h"
@@ -30,6 +31,9 @@ struct LbvhBuilder::Impl {
             splitList.emplace(c, o.mortonBits);
             layout.emplace(c);
             boxes.emplace(c, o.mortonBits);
+        } else if (o.builder == BuilderKind::Ploc) {
+            root.emplace(c, o.mortonBits);
+            ploc.emplace(c, o.mortonBits);
         } else {
             root.emplace(c, o.mortonBits);
             bottomUp.emplace(c, o.mortonBits, /* collapse = */ o.maxLeafSize > 1);
@@ -51,6 +55,8 @@ struct LbvhBuilder::Impl {
     std::optional<SplitListHierarchy> splitList;
     std::optional<LbvhLayoutPass> layout;
     std::optional<LbvhBoxesPass> boxes;
+    // --bvh ploc: the clustering writes hierarchy, layout and boxes at once (lbvh_root does n < 2).
+    std::optional<PlocHierarchy> ploc;
     std::optional<PrefixScan> scan;  // --max-leaf-size > 1 only
     std::optional<LbvhCollapsePass> collapse;
 
@@ -90,13 +96,15 @@ void LbvhBuilder::reserve(uint32_t triangleCount) {
     const bool sortIds = options_.mortonBits == 63;  // 30-bit keys carry their ids
     const uint64_t deviceBytes = m.ctx.info().deviceLocalBytes();
     const bool split = options_.builder == BuilderKind::SplitList;
+    const bool karras = options_.builder == BuilderKind::Karras;
     // Per triangle: keys twice, ids (twice when they are the sort's values), (split list) leaf parents; per
-    // inner node: (split list) build node or (karras) sibling bounds, visit word, node, parent.
+    // inner node: (split list) build node or (karras) sibling bounds, (both) visit word, node, parent.
     uint64_t need = 48 + n * (2 * keyBytes + (sortIds ? 8 : 4) + (split ? 4 : 0)) +
-                    inner * ((split ? 24 : 16) + 4 + 64 + 4) +
+                    inner * ((split ? 24 : 0) + (karras ? 16 : 0) + (m.ploc ? 0 : 4) + 64 + 4) +
                     (options_.maxLeafSize > 1 ? inner * (64 + 4 + 8 + 4 + 4) : 0) +
                     m.sort.scratchBytes(static_cast<uint32_t>(n));
     if (m.splitList) need += m.splitList->requiredBytes(static_cast<uint32_t>(n), m.sort);
+    if (m.ploc) need += m.ploc->requiredBytes(static_cast<uint32_t>(n));
     if (deviceBytes > 0 && need > deviceBytes)
         throw std::runtime_error(
             "the " + toString(options_.builder) + " BVH build of " + std::to_string(n) + " triangles with " +
@@ -116,10 +124,10 @@ void LbvhBuilder::reserve(uint32_t triangleCount) {
     if (split) {
         m.buildNodes = Buffer(ctx, inner * sizeof(gpu::BvhBuildNode), local, "bvh/build-nodes");
         m.leafParents = Buffer(ctx, n * 4, local, "bvh/leaf-parents");
-    } else {
+    } else if (karras) {
         m.siblingBounds = Buffer(ctx, inner * 16, local, "bvh/sibling-bounds");
     }
-    m.visitCounts = Buffer(ctx, inner * 4, local, "bvh/visit-counts");
+    if (!m.ploc) m.visitCounts = Buffer(ctx, inner * 4, local, "bvh/visit-counts");
     m.nodes = Buffer(ctx, inner * sizeof(gpu::BvhNode), local, "bvh/nodes");
     m.parents = Buffer(ctx, inner * 4, local, "bvh/parents");
     if (options_.maxLeafSize > 1) {
@@ -133,6 +141,7 @@ void LbvhBuilder::reserve(uint32_t triangleCount) {
                    "bvh/collapse/scan-scratch");
     }
     if (m.splitList) m.splitList->reserve(static_cast<uint32_t>(n), m.sort);
+    if (m.ploc) m.ploc->reserve(static_cast<uint32_t>(n));
     m.capacity = static_cast<uint32_t>(n);
     m.reserved = true;
 }
@@ -200,7 +209,23 @@ void LbvhBuilder::recordTree(CommandRecorder& rec, VkDescriptorSet texels, uint3
     auto fillNodeCount = [&] {
         rec.fill(m.header, std::max(n, 2u) - 1, offsetof(gpu::BvhBuildHeader, nodeCount), 4);
     };
-    if (m.bottomUp) {
+    if (m.ploc) {
+        // PLOC writes hierarchy, layout ids, parents and boxes as it merges, all timed as bvh/hierarchy.
+        {
+            auto scope = rec.scope("hierarchy");
+            fillNodeCount();
+            m.root->record(rec,
+                           gpu::BvhRootPush{m.keys.address(), m.primIds.address(), m.nodes.address(),
+                                            m.parents.address(), m.header.address(), n, 0},
+                           texels);
+            rec.barrier();
+            if (n >= 2)
+                m.ploc->record(rec, m.keys.address(), m.primIds.address(), n, m.nodes.address(),
+                               m.parents.address(), m.header.address(), texels);
+        }
+        { auto scope = rec.scope("layout"); }
+        { auto scope = rec.scope("boxes"); }
+    } else if (m.bottomUp) {
         // Karras's radix tree by Apetrei's bottom-up pass: hierarchy, layout ids, parents and boxes in one
         // dispatch, all timed as bvh/hierarchy; bvh/layout and bvh/boxes stay (empty) so that every build
         // reports the same six stages.
@@ -285,7 +310,7 @@ Bvh LbvhBuilder::bvh() const {
     b.parents = m.parents.address();
     b.triangleCount = m.triangleCount;
     b.nodeCount = std::max(m.triangleCount, 2u) - 1;
-    b.maxDepth = std::min(b.nodeCount, options_.mortonBits + 32);
+    b.maxDepth = std::min(b.nodeCount, m.ploc ? PlocHierarchy::depthBound(b.triangleCount) : options_.mortonBits + 32);
     return b;
 }
 
@@ -311,6 +336,7 @@ uint64_t LbvhBuilder::deviceBytes() const {
     uint64_t sum = 0;
     for (const Buffer* b : impl_->all()) sum += b->sizeBytes();
     if (m.splitList) sum += m.splitList->deviceBytes();
+    if (m.ploc) sum += m.ploc->deviceBytes();
     return sum;
 }
 

@@ -5,7 +5,8 @@
 // traversal layout of shaders/shared/bvh_node.h (bvh/layout) and that layout's boxes, bottom-up
 // (bvh/boxes); with --max-leaf-size > 1, subtrees that small become leaves (bvh/collapse). Karras's tree
 // is built by Apetrei 2014's bottom-up pass, which writes layout and boxes too: all in bvh/hierarchy,
-// with bvh/layout and bvh/boxes left empty. record() only
+// with bvh/layout and bvh/boxes left empty. --bvh ploc replaces the radix tree by PLOC's clustering over
+// the same sorted codes (engine/bvh/ploc_hierarchy.h), also all in bvh/hierarchy. record() only
 // records: the whole build is part of the caller's single submit, and the CPU reads nothing back in between.
 // LbvhBuilder owns every buffer of the build, the result's included; a later record() overwrites it.
 #include <vulkan/vulkan.h>
@@ -33,7 +34,8 @@ struct Bvh {
     VkDeviceAddress nodeCountAddress = 0;  // uint: the nodes in use (fewer after a --max-leaf-size collapse)
     uint32_t triangleCount = 0;
     // Upper bound on the inner nodes of any root-to-leaf path, for sizing traversal stacks: the common
-    // prefix of the index-augmented codes grows by at least one bit per level (mortonBits + 32 of them).
+    // prefix of the index-augmented codes grows by at least one bit per level (mortonBits + 32 of them);
+    // for PLOC, the iterations recorded (PlocHierarchy::depthBound).
     uint32_t maxDepth = 0;
 };
 

@@ -167,9 +167,48 @@ struct BvhCollapsePush {
     uint pad0;
 };
 
+// bvh/hierarchy for --bvh ploc: Meister and Bittner 2018's parallel locally-ordered clustering over the
+// sorted codes (engine/bvh/ploc_hierarchy.h). A cluster is the child slot its node will get in its parent
+// (bvh_node.h), as two RGBA32F texels: (lo.xyz, index), (hi.xyz, count | height << 16), with count 1 for a
+// leaf (index = its sorted position) and 0 for an inner node (index = its node id); the height is the
+// subtree's inner nodes on its longest path. Iterations ping-pong between two cluster arrays.
+RT_GPU_CONST kBvhPlocHeightShift = 16u;
+RT_GPU_CONST kBvhPlocCountMask = 0xFFFFu;
+// PLOC iterations recorded before the forced pairing that bounds the depth (ploc_hierarchy.h).
+RT_GPU_CONST kBvhPlocIterations = 96u;
+
+// The iteration state on the GPU: the live cluster count and the indirect dispatch that covers it.
+struct BvhPlocState {
+    uint clusterCount;  // m: clusters of the current iteration
+    uint nextCount;     // the scan of keep's total: clusters after this iteration's merges
+    uint pad0;
+    uint pad1;
+    uvec4 args;         // xyz: the VkDispatchIndirectCommand for m threads, 0 groups once m <= 1
+};
+
+// One push block for the five PLOC kernels; each reads the fields its contract names.
+struct BvhPlocPush {
+    RtDeviceAddress keys;         // init: the sorted keys
+    RtDeviceAddress primIds;      // init: out for 30-bit codes (leaf order), in for 63-bit ones
+    RtDeviceAddress clustersOut;  // init, merge: 2 vec4 per cluster (the input is the texel set)
+    RtDeviceAddress nearest;      // nearest: out; flags, merge: in; the chosen partner per cluster
+    RtDeviceAddress keep;         // flags: out; merge: in; 0 for the right cluster of a merged pair
+    RtDeviceAddress positions;    // merge: the exclusive scan of keep (each survivor's new slot)
+    RtDeviceAddress nodes;        // merge: out, BvhNode per inner node
+    RtDeviceAddress parents;      // merge: out, parent | kBvhParentRightBit per inner node
+    RtDeviceAddress header;       // merge: out, treeHeight when it makes the root
+    RtDeviceAddress state;        // BvhPlocState
+    uint primCount;               // n
+    uint radius;                  // nearest: the search radius; 0 pairs cluster i with i ^ 1 (forced)
+    uint maxGroupsX;              // advance: the device's maxComputeWorkGroupCount[0]
+    uint pad0;
+};
+
 RT_GPU_END
 
 #ifdef __cplusplus
+static_assert(sizeof(rt::gpu::BvhPlocState) == 32);
+static_assert(sizeof(rt::gpu::BvhPlocPush) == 96);
 static_assert(sizeof(rt::gpu::BvhBuildNode) == 24);
 static_assert(sizeof(rt::gpu::BvhBuildHeader) == 48);
 static_assert(sizeof(rt::gpu::BvhBoundsPush) == 16);
@@ -186,5 +225,6 @@ static_assert(sizeof(rt::gpu::BvhBottomUpPush) == 80);
 #else
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer BvhBuildNodeArray { BvhBuildNode v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 16) buffer BvhBuildHeaderRef { BvhBuildHeader h; };
+layout(buffer_reference, scalar, buffer_reference_align = 16) buffer BvhPlocStateRef { BvhPlocState s; };
 #endif
 #endif

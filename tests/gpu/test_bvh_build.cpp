@@ -1,6 +1,7 @@
 // The whole GPU BVH build (engine/bvh/lbvh_builder) against the CPU reference (engine/bvh/cpu_lbvh):
-// boxes, centre points and scene box, Morton codes, the sorted order, both hierarchy builders node for
-// node, the tree invariants, degenerate scenes, the stage scopes, and closest hits on random rays.
+// boxes, centre points and scene box, Morton codes, the sorted order, both radix-tree builders node for
+// node, the PLOC builder's invariants and quality, degenerate scenes, the stage scopes, and closest hits
+// on random rays.
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -13,6 +14,7 @@
 #include "engine/bvh/cpu_ray.h"
 #include "engine/bvh/gpu_scene_geometry.h"
 #include "engine/bvh/lbvh_builder.h"
+#include "engine/bvh/ploc_hierarchy.h"
 #include "engine/stats/stage_times.h"
 #include "engine/vk/buffer.h"
 #include "engine/vk/command_recorder.h"
@@ -245,7 +247,56 @@ TEST_F(BvhBuildTest, DegenerateScenes) {
                 expectSameNodes(g.bvh, cpu.bvh, "vs CPU");
             }
         }
+        for (uint32_t bits : {30u, 63u}) {
+            SCOPED_TRACE(std::string(c.name) + ", ploc, " + std::to_string(bits));
+            GpuBuild g = buildOnGpu(ctx(), *c.soup, BuildOptions{BuilderKind::Ploc, bits});
+            ASSERT_EQ(validateBvh(g.bvh, g.primBoxes), "");
+        }
     }
+}
+
+// PLOC (--bvh ploc) has no CPU twin to match node for node; it is held to the tree invariants, to its
+// depth bound, to determinism and to a lower SAH cost than the radix tree over the same codes.
+TEST_F(BvhBuildTest, PlocBuildsValidShallowTreesOfLowerSahCost) {
+    for (uint32_t n : {2u, 3u, 5u, 1000u, 65537u}) {
+        const Soup s = randomSoup(n, 500 + n);
+        for (uint32_t bits : {30u, 63u}) {
+            SCOPED_TRACE(std::to_string(n) + " triangles, " + std::to_string(bits) + "-bit codes");
+            GpuBuild g = buildOnGpu(ctx(), s, BuildOptions{BuilderKind::Ploc, bits});
+            BvhStats stats;
+            ASSERT_EQ(validateBvh(g.bvh, g.primBoxes, &stats), "");
+            EXPECT_EQ(stats.innerNodes, n - 1);
+            EXPECT_EQ(g.header.treeHeight, stats.maxDepth);
+            EXPECT_LE(g.header.treeHeight, PlocHierarchy::depthBound(n));
+            EXPECT_GE(g.header.treeHeight, std::bit_width(n - 1));  // a binary tree over n leaves
+            // The leaves are the sorted order, so primIndices is the sort's permutation.
+            EXPECT_EQ(g.bvh.primIndices, g.sorted.primIds);
+            GpuBuild again = buildOnGpu(ctx(), s, BuildOptions{BuilderKind::Ploc, bits});
+            expectSameNodes(again.bvh, g.bvh, "second build");
+            if (n >= 1000) {
+                GpuBuild karras = buildOnGpu(ctx(), s, BuildOptions{BuilderKind::Karras, bits});
+                EXPECT_LT(sahCost(g.bvh), 0.97 * sahCost(karras.bvh));
+            }
+        }
+    }
+}
+
+TEST_F(BvhBuildTest, PlocPairsEqualBoxesUpEvenly) {
+    // 5000 identical triangles: every union has the same area, so only the tie-break decides; it must
+    // pair (2a, 2a + 1) and halve the clusters each iteration, giving the balanced height 13.
+    Soup point;
+    for (uint32_t i = 0; i < 5000; ++i) {
+        point.positions.insert(point.positions.end(), {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}});
+        point.triangles.push_back({3 * i, 3 * i + 1, 3 * i + 2});
+    }
+    GpuBuild g = buildOnGpu(ctx(), point, BuildOptions{BuilderKind::Ploc, 30});
+    ASSERT_EQ(validateBvh(g.bvh, g.primBoxes), "");
+    EXPECT_EQ(g.header.treeHeight, 13u);
+}
+
+TEST_F(BvhBuildTest, PlocRefusesLeafCollapse) {
+    EXPECT_THROW(LbvhBuilder(ctx(), BuildOptions{BuilderKind::Ploc, 30, CentroidKind::BBox, 4}),
+                 std::invalid_argument);
 }
 
 TEST_F(BvhBuildTest, MaxLeafSizeCollapsesSmallSubtrees) {
@@ -272,7 +323,7 @@ TEST_F(BvhBuildTest, MaxLeafSizeCollapsesSmallSubtrees) {
 }
 
 TEST_F(BvhBuildTest, StagesAreTimedUnderBvh) {
-    for (BuilderKind builder : {BuilderKind::Karras, BuilderKind::SplitList}) {
+    for (BuilderKind builder : {BuilderKind::Karras, BuilderKind::SplitList, BuilderKind::Ploc}) {
         GpuBuild g = buildOnGpu(ctx(), randomSoup(5000, 3), BuildOptions{builder});
         for (const char* stage :
              {"bvh", "bvh/bounds", "bvh/morton", "bvh/sort", "bvh/hierarchy", "bvh/boxes", "bvh/layout"}) {
@@ -293,7 +344,7 @@ TEST_F(BvhBuildTest, ClosestHitsThroughTheGpuBvhEqualBruteForce) {
         ray.origin = glm::vec3(coord(rng), coord(rng), coord(rng));
         ray.direction = glm::normalize(glm::vec3(coord(rng), coord(rng), coord(rng)) - ray.origin);
     }
-    for (BuilderKind builder : {BuilderKind::Karras, BuilderKind::SplitList}) {
+    for (BuilderKind builder : {BuilderKind::Karras, BuilderKind::SplitList, BuilderKind::Ploc}) {
         GpuBuild g = buildOnGpu(ctx(), s, BuildOptions{builder, 30});
         int hits = 0;
         for (size_t r = 0; r < rays.size(); ++r) {

@@ -86,17 +86,21 @@ TEST(RendertoolRun, SameSeedGivesTheSameImage) {
     std::filesystem::remove_all(dir);
 }
 
-TEST(RendertoolRun, TestPatternAndBothBuildersRender) {
+TEST(RendertoolRun, TestPatternAndEveryBuilderRender) {
     auto dir = tempDir("modes");
     std::string common = "-q --no-pipeline-cache --width 24 --height 16 --spp 1 ";
     EXPECT_EQ(run("", common + "--test-pattern -o " + (dir / "t.exr").string()).exitCode, 0);
     EXPECT_EQ(readExr(dir / "t.exr").width, 24);
     auto karras = run("", common + "--bvh karras -o " + (dir / "k.exr").string());
     auto split = run("", common + "--bvh split-list --morton-bits 63 -o " + (dir / "s.exr").string());
+    auto ploc = run("", common + "--bvh ploc -o " + (dir / "p.exr").string());
     ASSERT_EQ(karras.exitCode, 0) << karras.output;
     ASSERT_EQ(split.exitCode, 0) << split.output;
-    // Both builders make a tree over the same triangles, so the primary hits and the image agree.
+    ASSERT_EQ(ploc.exitCode, 0) << ploc.output;
+    // Every builder makes a tree over the same triangles, and the closest hit does not depend on the tree
+    // (ties go to the smallest triangle id), so the primary hits and the image agree.
     EXPECT_EQ(readExr(dir / "k.exr").rgba, readExr(dir / "s.exr").rgba);
+    EXPECT_EQ(readExr(dir / "k.exr").rgba, readExr(dir / "p.exr").rgba);
     auto badScene = dir / "bad.gltf";
     std::ofstream(badScene) << "{ not json";
     auto r = run("", common + badScene.string() + " -o " + (dir / "b.exr").string());

@@ -1,0 +1,112 @@
+#include "engine/bvh/ploc_hierarchy.h"
+
+#include <algorithm>
+#include <bit>
+#include <cstddef>
+#include <string>
+
+#include "engine/vk/command_recorder.h"
+#include "engine/vk/context.h"
+
+namespace rt {
+
+PlocHierarchy::PlocHierarchy(const Context& ctx, uint32_t mortonBits)
+    : ctx_(ctx),
+      scan_(ctx),
+      init_(ctx, PlocKernel::Init, mortonBits),
+      nearest_(ctx, PlocKernel::Nearest, mortonBits),
+      flags_(ctx, PlocKernel::Flags, mortonBits),
+      merge_(ctx, PlocKernel::Merge, mortonBits),
+      advance_(ctx, PlocKernel::Advance, mortonBits) {}
+
+uint32_t PlocHierarchy::plocIterations(uint32_t triangleCount) {
+    // 16 + 4 log2 n: 60 at 2k triangles, 84 at 128k, capped at kBvhPlocIterations (96) from 1M.
+    uint32_t log2n = std::bit_width(std::max(triangleCount, 2u) - 1);
+    return std::min(gpu::kBvhPlocIterations, 16 + 4 * log2n);
+}
+
+uint32_t PlocHierarchy::forcedIterations(uint32_t triangleCount) {
+    return std::bit_width(std::max(triangleCount, 2u) - 1);  // ceil(log2 n) halvings reach one cluster
+}
+
+uint64_t PlocHierarchy::requiredBytes(uint32_t triangleCount) const {
+    uint64_t n = std::max(triangleCount, 2u);
+    return 2 * n * 32 + 3 * n * 4 + sizeof(gpu::BvhPlocState) + scan_.scratchBytes(static_cast<uint32_t>(n));
+}
+
+void PlocHierarchy::reserve(uint32_t triangleCount) {
+    if (triangleCount <= capacity_) return;
+    const uint64_t n = std::max(triangleCount, 2u);
+    const auto local = MemoryUsage::DeviceLocal;
+    for (int side = 0; side < 2; ++side) {
+        clusterSets_[side] = BindingSet();
+        clusterTexels_[side] = TexelBufferView();
+        std::string name = std::string("bvh/ploc/clusters-") + (side == 0 ? "a" : "b");
+        clusters_[side] = Buffer(ctx_, n * 32, local, name, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT);
+        clusterTexels_[side] =
+            TexelBufferView(ctx_, clusters_[side], VK_FORMAT_R32G32B32A32_SFLOAT, 16, name + "-texels");
+        clusterSets_[side] = BindingSet(ctx_, plocClusterBindings(), name + "-set");
+        clusterSets_[side].writeTexelBuffer(0, clusterTexels_[side]);
+    }
+    nearestIds_ = Buffer(ctx_, n * 4, local, "bvh/ploc/nearest");
+    keep_ = Buffer(ctx_, n * 4, local, "bvh/ploc/keep");
+    positions_ = Buffer(ctx_, n * 4, local, "bvh/ploc/positions");
+    state_ = Buffer(ctx_, sizeof(gpu::BvhPlocState), local, "bvh/ploc/state");
+    scanScratch_ = Buffer(ctx_, std::max<uint64_t>(scan_.scratchBytes(static_cast<uint32_t>(n)), 16), local,
+                          "bvh/ploc/scan-scratch");
+    capacity_ = static_cast<uint32_t>(n);
+}
+
+uint64_t PlocHierarchy::deviceBytes() const {
+    uint64_t bytes = 0;
+    for (const Buffer* b : {&clusters_[0], &clusters_[1], &nearestIds_, &keep_, &positions_, &state_, &scanScratch_})
+        bytes += b->sizeBytes();
+    return bytes;
+}
+
+void PlocHierarchy::record(CommandRecorder& rec, VkDeviceAddress keys, VkDeviceAddress primIds,
+                           uint32_t triangleCount, VkDeviceAddress nodes, VkDeviceAddress parents,
+                           VkDeviceAddress header, VkDescriptorSet geometry) {
+    const uint32_t n = triangleCount;
+    if (n < 2) throw std::logic_error("PlocHierarchy::record needs at least 2 triangles");
+    reserve(n);
+    gpu::BvhPlocPush push{};
+    push.keys = keys;
+    push.primIds = primIds;
+    push.nearest = nearestIds_.address();
+    push.keep = keep_.address();
+    push.positions = positions_.address();
+    push.nodes = nodes;
+    push.parents = parents;
+    push.header = header;
+    push.state = state_.address();
+    push.primCount = n;
+    push.maxGroupsX = ctx_.info().maxComputeWorkGroupCountX;
+    const VkDeviceAddress clusterCount = state_.address() + offsetof(gpu::BvhPlocState, clusterCount);
+    const VkDeviceAddress nextCount = state_.address() + offsetof(gpu::BvhPlocState, nextCount);
+
+    rec.fill(state_, n, offsetof(gpu::BvhPlocState, nextCount), 4);
+    rec.barrier();
+    push.clustersOut = clusters_[0].address();
+    init_.record(rec, push, state_, geometry);
+    advance_.record(rec, push, state_);
+    rec.barrier();
+    const uint32_t plocIters = plocIterations(n), iterations = depthBound(n);
+    for (uint32_t it = 0; it < iterations; ++it) {
+        const int in = static_cast<int>(it % 2), out = 1 - in;
+        push.radius = it < plocIters ? kPlocRadius : 0;
+        push.clustersOut = clusters_[out].address();
+        nearest_.record(rec, push, state_, clusterSets_[in].set());
+        rec.barrier();
+        flags_.record(rec, push, state_);
+        rec.barrier();
+        scan_.record(rec, DeviceSpan(keep_), DeviceSpan(positions_), ElementCount::fromDevice(clusterCount, n),
+                     ScanMode::Exclusive, DeviceSpan(scanScratch_), nextCount);
+        merge_.record(rec, push, state_, clusterSets_[in].set());
+        rec.barrier();
+        advance_.record(rec, push, state_);
+        rec.barrier();
+    }
+}
+
+}  // namespace rt
