@@ -53,10 +53,6 @@ Soup randomSoup(uint32_t count, uint32_t seed, float extent = 8.0f, bool pinCorn
     return s;
 }
 
-glm::vec3 xyz(const glm::vec4& v) {
-    return {v.x, v.y, v.z};
-}
-
 struct GpuBuild {
     BvhHost bvh;
     std::vector<Aabb> primBoxes;

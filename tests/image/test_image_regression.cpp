@@ -109,7 +109,7 @@ INSTANTIATE_TEST_SUITE_P(
                                 0.02, 0.01},
                       ImageCase{"sampleroom_preview", kShared / "sampleroom/sampleroom.gltf", {64, 48, 2, 1}, 0.02,
                                 0.01}),
-    [](const ::testing::TestParamInfo<ImageCase>& info) { return std::string(info.param.name); });
+    [](const ::testing::TestParamInfo<ImageCase>& param) { return std::string(param.param.name); });
 
 }  // namespace
 }  // namespace rt
