@@ -87,20 +87,24 @@ struct TraceCounters {
 
 TraceCounters traceCountersZero() { return TraceCounters(0u, 0u, 0u, 0u, 0u, 0u, 0u); }
 
+// One subgroup iteration with `lanes` active, added by the one lane that `counts` it.
+void traceAddGroupIteration(inout TraceCounters c, bool leafLoop, uint lanes, bool counts) {
+    if (!counts) return;
+    if (leafLoop) {
+        c.leafIterations++;
+        c.leafActiveLanes += lanes;
+    } else {
+        c.nodeIterations++;
+        c.nodeActiveLanes += lanes;
+    }
+}
+
 // One ballot per loop iteration; the lane that subgroupElect picks adds it to its own counters.
 void traceCountIteration(inout TraceCounters c, bool leafLoop) {
     if (!kTraceStatistics) return;
     uint lanes = subgroupBallotBitCount(subgroupBallot(true));
     c.iterations++;
-    if (subgroupElect()) {
-        if (leafLoop) {
-            c.leafIterations++;
-            c.leafActiveLanes += lanes;
-        } else {
-            c.nodeIterations++;
-            c.nodeActiveLanes += lanes;
-        }
-    }
+    traceAddGroupIteration(c, leafLoop, lanes, subgroupElect());
 }
 
 // The stack below the register window. Entry i of invocation l sits at i * kWorkgroupSize + l, so the
@@ -314,15 +318,7 @@ void traceCountPacketIteration(inout TraceCounters c, bool leafLoop, bool useful
     if (!kTraceStatistics) return;
     uint lanes = uint(tracePacketSum(useful ? 1 : 0));
     c.iterations += useful ? 1u : 0u;
-    if (gl_SubgroupInvocationID == 0u) {
-        if (leafLoop) {
-            c.leafIterations++;
-            c.leafActiveLanes += lanes;
-        } else {
-            c.nodeIterations++;
-            c.nodeActiveLanes += lanes;
-        }
-    }
+    traceAddGroupIteration(c, leafLoop, lanes, gl_SubgroupInvocationID == 0u);
 }
 
 Hit tracePacket(Ray ray, bool valid, uint root, const bool anyHit, inout TraceCounters c, out bool truncated) {
