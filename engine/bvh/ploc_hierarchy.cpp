@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cstddef>
+#include <stdexcept>
 #include <string>
 
 #include "engine/vk/command_recorder.h"
@@ -12,10 +13,9 @@ namespace rt {
 
 PlocHierarchy::PlocHierarchy(const Context& ctx, uint32_t mortonBits)
     : ctx_(ctx),
-      scan_(ctx),
+      scan_(ctx, PrefixScanOptions{0, 0, /* timingScope = */ false}),
       init_(ctx, PlocKernel::Init, mortonBits),
       nearest_(ctx, PlocKernel::Nearest, mortonBits),
-      flags_(ctx, PlocKernel::Flags, mortonBits),
       merge_(ctx, PlocKernel::Merge, mortonBits),
       advance_(ctx, PlocKernel::Advance, mortonBits) {}
 
@@ -97,8 +97,6 @@ void PlocHierarchy::record(CommandRecorder& rec, VkDeviceAddress keys, VkDeviceA
         push.radius = it < plocIters ? kPlocRadius : 0;
         push.clustersOut = clusters_[out].address();
         nearest_.record(rec, push, state_, clusterSets_[in].set());
-        rec.barrier();
-        flags_.record(rec, push, state_);
         rec.barrier();
         scan_.record(rec, DeviceSpan(keep_), DeviceSpan(positions_), ElementCount::fromDevice(clusterCount, n),
                      ScanMode::Exclusive, DeviceSpan(scanScratch_), nextCount);

@@ -3,7 +3,7 @@
 // Volume Hierarchy Construction" (TVCG 2018), over the sorted Morton codes. Clusters start as the leaves
 // in Morton order; each iteration every cluster finds its nearest neighbour (smallest union area) among
 // the kPlocRadius clusters on either side, pairs that chose each other merge into a node, and a prefix
-// sum compacts the survivors, keeping their order. Greedy agglomeration in a sliding window: a tree of
+// sum compacts the survivors, keeping their order: ploc_nearest, the scan, ploc_merge, ploc_advance. Greedy agglomeration in a sliding window: a tree of
 // about binned-SAH quality (docs/bvh.md, "PLOC"), written straight into the traversal layout with its
 // boxes, parents and height.
 // The cluster count is known only on the GPU, so every pass of an iteration is dispatched indirectly from
@@ -53,7 +53,7 @@ public:
 private:
     const Context& ctx_;
     PrefixScan scan_;
-    PlocPass init_, nearest_, flags_, merge_, advance_;
+    PlocPass init_, nearest_, merge_, advance_;
     uint32_t capacity_ = 0;
     Buffer clusters_[2];  // ping-pong, 2 texels per cluster
     TexelBufferView clusterTexels_[2];

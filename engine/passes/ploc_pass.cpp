@@ -13,7 +13,6 @@ const char* shaderOf(PlocKernel kernel) {
     switch (kernel) {
         case PlocKernel::Init: return "bvh/ploc_init";
         case PlocKernel::Nearest: return "bvh/ploc_nearest";
-        case PlocKernel::Flags: return "bvh/ploc_flags";
         case PlocKernel::Merge: return "bvh/ploc_merge";
         case PlocKernel::Advance: return "bvh/ploc_advance";
     }

@@ -1,5 +1,6 @@
 #include "engine/prims/prefix_scan.h"
 
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -21,7 +22,7 @@ gpu::ScanPush basePush(const ElementCount& count) {
 }  // namespace
 
 PrefixScan::PrefixScan(const Context& ctx, const PrefixScanOptions& options)
-    : shape_(prims_detail::scanShape(ctx)) {
+    : shape_(prims_detail::scanShape(ctx)), timingScope_(options.timingScope) {
     prims_detail::requirePinnedSubgroupSize(ctx, "PrefixScan");
     if (options.workgroupSize != 0) {
         if (options.workgroupSize % ctx.subgroupSize() != 0)
@@ -109,7 +110,8 @@ void PrefixScan::record(CommandRecorder& rec, DeviceSpan input, DeviceSpan outpu
         output.address < input.address + bytes)
         throw std::logic_error("PrefixScan: the input and output overlap without being the same array");
 
-    auto scope = rec.scope("scan");
+    std::optional<CommandRecorder::Scope> scope;
+    if (timingScope_) scope.emplace(rec, "scan");
     if (plan.top() > 0) {
         recordReduceLevel0(rec, plan, input.address, count, /* normalize = */ false, scratch);
         recordUpperLevels(rec, plan, count, scratch, totalAddress);

@@ -17,6 +17,9 @@ enum class ScanMode { Exclusive, Inclusive };
 struct PrefixScanOptions {
     uint32_t workgroupSize = 0;   // a multiple of the subgroup size; 0 = auto
     uint32_t itemsPerThread = 0;  // even, 2..32; 0 = auto
+    // false: record() opens no "scan" timing scope, for callers that record it many times inside one
+    // scope of their own (a scope's two timestamps cost tens of microseconds on lavapipe).
+    bool timingScope = true;
 };
 
 class PrefixScan {
@@ -47,6 +50,7 @@ public:
 
 private:
     prims_detail::PrimsShape shape_;
+    bool timingScope_ = true;
     // [1]: uint64 pair loads and stores, for 8-byte aligned arrays (half the load instructions); [0]: uint32.
     ComputePipeline reduce_[2];
     ComputePipeline downsweep_[2];

@@ -17,6 +17,16 @@
 layout(push_constant, scalar) uniform Push { BvhPlocPush pc; };
 layout(set = 0, binding = 0) uniform samplerBuffer clusters;
 
+// Stores go out as 64-bit words: llvmpipe runs every component of a buffer store as its own loop over the
+// lanes, so a vec4 as two words is half the loops (a node's 16 floats would be 16).
+layout(buffer_reference, std430, buffer_reference_align = 8) buffer Words64 { uint64_t v[]; };
+
+void storeVec4(uint64_t base, uint vec4Index, vec4 v) {
+    Words64 words = Words64(base);
+    words.v[2u * vec4Index] = packUint2x32(floatBitsToUint(v.xy));
+    words.v[2u * vec4Index + 1u] = packUint2x32(floatBitsToUint(v.zw));
+}
+
 void main() {
     uint i = linearInvocationIndex();
     uint m = BvhPlocStateRef(pc.state).s.clusterCount;
@@ -28,11 +38,10 @@ void main() {
     bool merge = j > i && nearest.v[j] == i;
     vec4 a0 = texelFetch(clusters, int(2u * i));
     vec4 a1 = texelFetch(clusters, int(2u * i + 1u));
-    Vec4Array next = Vec4Array(pc.clustersOut);
     uint slot = positions.v[i];
     if (!merge) {
-        next.v[2u * slot] = a0;
-        next.v[2u * slot + 1u] = a1;
+        storeVec4(pc.clustersOut, 2u * slot, a0);
+        storeVec4(pc.clustersOut, 2u * slot + 1u, a1);
         return;
     }
     vec4 b0 = texelFetch(clusters, int(2u * j));
@@ -40,13 +49,15 @@ void main() {
     uint node = pc.primCount - 2u - ((pc.primCount - m) + (j - positions.v[j]));
     uint wordA = floatBitsToUint(a1.w), wordB = floatBitsToUint(b1.w);
     uint countA = wordA & kBvhPlocCountMask, countB = wordB & kBvhPlocCountMask;
-    BvhNodeArray(pc.nodes).v[node] = BvhNode(a0, vec4(a1.xyz, uintBitsToFloat(countA)), b0,
-                                             vec4(b1.xyz, uintBitsToFloat(countB)));
+    storeVec4(pc.nodes, 4u * node, a0);
+    storeVec4(pc.nodes, 4u * node + 1u, vec4(a1.xyz, uintBitsToFloat(countA)));
+    storeVec4(pc.nodes, 4u * node + 2u, b0);
+    storeVec4(pc.nodes, 4u * node + 3u, vec4(b1.xyz, uintBitsToFloat(countB)));
     UintArray parents = UintArray(pc.parents);
     if (countA == 0u) parents.v[floatBitsToUint(a0.w)] = node;
     if (countB == 0u) parents.v[floatBitsToUint(b0.w)] = node | kBvhParentRightBit;
     uint height = 1u + max(wordA >> kBvhPlocHeightShift, wordB >> kBvhPlocHeightShift);
-    next.v[2u * slot] = vec4(min(a0.xyz, b0.xyz), uintBitsToFloat(node));
-    next.v[2u * slot + 1u] = vec4(max(a1.xyz, b1.xyz), uintBitsToFloat(height << kBvhPlocHeightShift));
+    storeVec4(pc.clustersOut, 2u * slot, vec4(min(a0.xyz, b0.xyz), uintBitsToFloat(node)));
+    storeVec4(pc.clustersOut, 2u * slot + 1u, vec4(max(a1.xyz, b1.xyz), uintBitsToFloat(height << kBvhPlocHeightShift)));
     if (node == 0u) BvhBuildHeaderRef(pc.header).h.treeHeight = height;
 }

@@ -5,7 +5,8 @@
 // pair is then each of its clusters' choice, so every iteration merges at least one pair; and where many
 // boxes are equal (all centre points at one point), (2a, 2a + 1) pairs up, so such runs halve each time.
 // radius 0 is the forced pairing that ends the build within a known depth: i takes i ^ 1.
-// Contract: threads i < state.clusterCount (indirect); reads the cluster texels; writes nearest[i].
+// Also decides which clusters survive the iteration (keep; the right one of a merging pair does not).
+// Contract: threads i < state.clusterCount (indirect); reads the cluster texels; writes nearest[i], keep[i].
 #extension GL_GOOGLE_include_directive : require
 #include "shared/bvh_build.h"
 #include "lib/common.glsl"
@@ -29,27 +30,36 @@ bool pairBefore(float areaJ, uint i, uint j, float areaK, uint k) {
     return lowJ < lowK;
 }
 
+// The cluster that cluster i picks (i itself only when it is alone).
+uint nearestOf(uint i, uint m) {
+    if (pc.radius == 0u) return (i ^ 1u) < m ? i ^ 1u : i;
+    vec3 lo = texelFetch(clusters, int(2u * i)).xyz;
+    vec3 hi = texelFetch(clusters, int(2u * i + 1u)).xyz;
+    uint best = i;
+    float bestArea = 1.0 / 0.0;
+    uint first = i > pc.radius ? i - pc.radius : 0u;
+    uint last = min(m - 1u, i + pc.radius);
+    for (uint j = first; j <= last; ++j) {
+        vec3 otherLo = texelFetch(clusters, int(2u * j)).xyz;
+        vec3 otherHi = texelFetch(clusters, int(2u * j + 1u)).xyz;
+        float area = halfArea(min(lo, otherLo), max(hi, otherHi));
+        bool better = j != i && (best == i || pairBefore(area, i, j, bestArea, best));
+        best = better ? j : best;
+        bestArea = better ? area : bestArea;
+    }
+    return best;
+}
+
 void main() {
     uint i = linearInvocationIndex();
     uint m = BvhPlocStateRef(pc.state).s.clusterCount;
     if (i >= m) return;
-    uint best = i;
-    if (pc.radius == 0u) {
-        best = (i ^ 1u) < m ? i ^ 1u : i;
-    } else {
-        vec3 lo = texelFetch(clusters, int(2u * i)).xyz;
-        vec3 hi = texelFetch(clusters, int(2u * i + 1u)).xyz;
-        float bestArea = 1.0 / 0.0;
-        uint first = i > pc.radius ? i - pc.radius : 0u;
-        uint last = min(m - 1u, i + pc.radius);
-        for (uint j = first; j <= last; ++j) {
-            vec3 otherLo = texelFetch(clusters, int(2u * j)).xyz;
-            vec3 otherHi = texelFetch(clusters, int(2u * j + 1u)).xyz;
-            float area = halfArea(min(lo, otherLo), max(hi, otherHi));
-            bool better = j != i && (best == i || pairBefore(area, i, j, bestArea, best));
-            best = better ? j : best;
-            bestArea = better ? area : bestArea;
-        }
-    }
-    UintArray(pc.nearest).v[i] = best;
+    // The partner's choice is recomputed here rather than read after a barrier: the same search on the
+    // same texels gives the same answer, and one dispatch and barrier fewer per iteration matter more on
+    // lavapipe (tens of microseconds each) than a second search of 17 texel pairs.
+    uint j = nearestOf(i, m);
+    bool mutual = j != i && nearestOf(j, m) == i;
+    UintArray(pc.nearest).v[i] = j;
+    // Two clusters that chose each other merge into the left one's slot; the right one is dropped.
+    UintArray(pc.keep).v[i] = mutual && j < i ? 0u : 1u;
 }

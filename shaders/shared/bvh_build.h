@@ -186,13 +186,13 @@ struct BvhPlocState {
     uvec4 args;         // xyz: the VkDispatchIndirectCommand for m threads, 0 groups once m <= 1
 };
 
-// One push block for the five PLOC kernels; each reads the fields its contract names.
+// One push block for the four PLOC kernels; each reads the fields its contract names.
 struct BvhPlocPush {
     RtDeviceAddress keys;         // init: the sorted keys
     RtDeviceAddress primIds;      // init: out for 30-bit codes (leaf order), in for 63-bit ones
     RtDeviceAddress clustersOut;  // init, merge: 2 vec4 per cluster (the input is the texel set)
-    RtDeviceAddress nearest;      // nearest: out; flags, merge: in; the chosen partner per cluster
-    RtDeviceAddress keep;         // flags: out; merge: in; 0 for the right cluster of a merged pair
+    RtDeviceAddress nearest;      // nearest: out; merge: in; the chosen partner per cluster
+    RtDeviceAddress keep;         // nearest: out; merge: in; 0 for the right cluster of a merged pair
     RtDeviceAddress positions;    // merge: the exclusive scan of keep (each survivor's new slot)
     RtDeviceAddress nodes;        // merge: out, BvhNode per inner node
     RtDeviceAddress parents;      // merge: out, parent | kBvhParentRightBit per inner node
