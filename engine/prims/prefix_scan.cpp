@@ -11,6 +11,9 @@
 namespace rt {
 namespace {
 
+// 2^31 elements in tiles of at least 64 take 6 levels.
+constexpr uint32_t kMaxScanLevels = 8;
+
 gpu::ScanPush basePush(const ElementCount& count) {
     gpu::ScanPush push{};
     push.countAddress = count.device;
@@ -37,6 +40,8 @@ PrefixScan::PrefixScan(const Context& ctx, const PrefixScanOptions& options)
             throw std::logic_error("PrefixScan: items per thread must be even and at most 32");
         shape_.itemsPerThread = options.itemsPerThread;
     }
+    dispatchArgsPipeline_ = ComputePipeline(ctx, PipelineDesc{"prims/scan_args", 1, sizeof(gpu::ScanArgsPush)});
+    dispatchArgs_ = Buffer(ctx, kMaxScanLevels * 16, MemoryUsage::DeviceLocal, "prims/scan-dispatch-args");
     for (uint32_t pairs = 0; pairs < 2; ++pairs) {
         std::vector<uint32_t> spec = {shape_.itemsPerThread, pairs};
         reduce_[pairs] = ComputePipeline(
@@ -54,9 +59,30 @@ VkDeviceSize PrefixScan::scratchBytes(uint32_t maxCount) const {
     return levels(maxCount).scratchBytes;
 }
 
+void PrefixScan::dispatchLevel(CommandRecorder& rec, const prims_detail::ScanLevels& levels, uint32_t level,
+                               bool indirect) const {
+    if (indirect) {
+        rec.dispatchIndirect(dispatchArgs_, VkDeviceSize{level} * 16);
+    } else {
+        rec.dispatchGroups(levels.groups(level));
+    }
+}
+
+void PrefixScan::recordDispatchArgs(CommandRecorder& rec, const prims_detail::ScanLevels& levels,
+                                    const ElementCount& count) const {
+    if (!count.onDevice()) throw std::logic_error("PrefixScan::recordDispatchArgs needs a count on the GPU");
+    if (levels.top() + 1 > kMaxScanLevels) throw std::logic_error("PrefixScan: too many levels");
+    gpu::ScanArgsPush push{count.device, dispatchArgs_.address(), count.max, levels.tileSize, levels.top() + 1,
+                           rec.context().info().maxComputeWorkGroupCountX};
+    rec.bind(dispatchArgsPipeline_);
+    rec.push(push);
+    rec.dispatch(1);
+    rec.barrier();
+}
+
 void PrefixScan::recordReduceLevel0(CommandRecorder& rec, const prims_detail::ScanLevels& levels,
                                     VkDeviceAddress input, const ElementCount& count, bool normalize,
-                                    const DeviceSpan& scratch) const {
+                                    const DeviceSpan& scratch, bool indirect) const {
     gpu::ScanPush push = basePush(count);
     push.src = input;
     push.dst = scratch.address + levels.offset[1];
@@ -64,13 +90,13 @@ void PrefixScan::recordReduceLevel0(CommandRecorder& rec, const prims_detail::Sc
     push.flags = normalize ? gpu::kScanNormalize : 0;
     rec.bind(reduce_[input % 8 == 0 ? 1 : 0]);
     rec.push(push);
-    rec.dispatchGroups(levels.groups(0));
+    dispatchLevel(rec, levels, 0, indirect);
     rec.barrier();
 }
 
 void PrefixScan::recordUpperLevels(CommandRecorder& rec, const prims_detail::ScanLevels& levels,
                                    const ElementCount& count, const DeviceSpan& scratch,
-                                   VkDeviceAddress totalAddress) const {
+                                   VkDeviceAddress totalAddress, bool indirect) const {
     const uint32_t top = levels.top();
     gpu::ScanPush push = basePush(count);
     auto levelAddress = [&](uint32_t level) { return scratch.address + levels.offset[level]; };
@@ -81,7 +107,7 @@ void PrefixScan::recordUpperLevels(CommandRecorder& rec, const prims_detail::Sca
         push.dst = levelAddress(level + 1);
         push.level = level;
         rec.push(push);
-        rec.dispatchGroups(levels.groups(level));
+        dispatchLevel(rec, levels, level, indirect);
         rec.barrier();
     }
     // The upper levels hold tile sums: always an exclusive scan, in place, giving each tile its offset.
@@ -93,7 +119,7 @@ void PrefixScan::recordUpperLevels(CommandRecorder& rec, const prims_detail::Sca
         push.totalAddress = level == top ? totalAddress : 0;
         push.level = level;
         rec.push(push);
-        rec.dispatchGroups(levels.groups(level));
+        dispatchLevel(rec, levels, level, indirect);
         rec.barrier();
     }
 }
@@ -112,9 +138,12 @@ void PrefixScan::record(CommandRecorder& rec, DeviceSpan input, DeviceSpan outpu
 
     std::optional<CommandRecorder::Scope> scope;
     if (timingScope_) scope.emplace(rec, "scan");
+    // A count on the GPU: each level dispatched for that count, not for count.max.
+    const bool indirect = count.onDevice();
+    if (indirect) recordDispatchArgs(rec, plan, count);
     if (plan.top() > 0) {
-        recordReduceLevel0(rec, plan, input.address, count, /* normalize = */ false, scratch);
-        recordUpperLevels(rec, plan, count, scratch, totalAddress);
+        recordReduceLevel0(rec, plan, input.address, count, /* normalize = */ false, scratch, indirect);
+        recordUpperLevels(rec, plan, count, scratch, totalAddress, indirect);
     }
     gpu::ScanPush push = basePush(count);
     push.src = input.address;
@@ -126,7 +155,7 @@ void PrefixScan::record(CommandRecorder& rec, DeviceSpan input, DeviceSpan outpu
     bool aligned = input.address % 8 == 0 && output.address % 8 == 0;
     rec.bind(downsweep_[aligned ? 1 : 0]);
     rec.push(push);
-    rec.dispatchGroups(plan.groups(0));
+    dispatchLevel(rec, plan, 0, indirect);
     rec.barrier();
 }
 

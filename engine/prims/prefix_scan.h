@@ -4,6 +4,7 @@
 // scan the sums the same way, add them back), never decoupled look-back, so no work-group waits for another.
 // Barrier contract: see engine/prims/prims_common.h. Timing scope: "scan".
 #include "engine/prims/prims_common.h"
+#include "engine/vk/buffer.h"
 #include "engine/vk/pipeline.h"
 
 namespace rt {
@@ -38,22 +39,34 @@ public:
 
     // Building blocks for primitives that replace level 0 of the scan with their own kernel
     // (StreamCompaction): the level plan for a count, and the scan of levels 1..top in scratch after level 0
-    // has been reduced into level 1 by recordReduceLevel0. Both end with a barrier.
+    // has been reduced into level 1 by recordReduceLevel0. Both end with a barrier. With `indirect`, the
+    // dispatches take their sizes from recordDispatchArgs (a count on the GPU only).
     prims_detail::ScanLevels levels(uint32_t maxCount) const;
     uint32_t tileSize() const { return shape_.tileSize(); }
     void recordReduceLevel0(CommandRecorder& rec, const prims_detail::ScanLevels& levels,
                             VkDeviceAddress input, const ElementCount& count, bool normalize,
-                            const DeviceSpan& scratch) const;
+                            const DeviceSpan& scratch, bool indirect = false) const;
     void recordUpperLevels(CommandRecorder& rec, const prims_detail::ScanLevels& levels,
                            const ElementCount& count, const DeviceSpan& scratch,
-                           VkDeviceAddress totalAddress) const;
+                           VkDeviceAddress totalAddress, bool indirect = false) const;
+    // For a count on the GPU: every level's dispatch size for that count rather than for count.max
+    // (one invocation and a barrier). record() does it itself.
+    void recordDispatchArgs(CommandRecorder& rec, const prims_detail::ScanLevels& levels,
+                            const ElementCount& count) const;
 
 private:
+    void dispatchLevel(CommandRecorder& rec, const prims_detail::ScanLevels& levels, uint32_t level,
+                       bool indirect) const;
+
     prims_detail::PrimsShape shape_;
     bool timingScope_ = true;
     // [1]: uint64 pair loads and stores, for 8-byte aligned arrays (half the load instructions); [0]: uint32.
     ComputePipeline reduce_[2];
     ComputePipeline downsweep_[2];
+    ComputePipeline dispatchArgsPipeline_;
+    // One VkDispatchIndirectCommand per level, rewritten by every scan with a GPU count; scans recorded
+    // one after another may share it, as each one's barrier orders its reads before the next one's writes.
+    Buffer dispatchArgs_;
 };
 
 }  // namespace rt

@@ -100,10 +100,22 @@ struct CopyPush {
     uint pad0;
 };
 
+// prims/scan_args: for a count on the GPU, the indirect dispatch of each level of the prefix sum, sized for
+// the count rather than for its maximum (one VkDispatchIndirectCommand per level, 16 bytes apart).
+struct ScanArgsPush {
+    RtDeviceAddress countAddress;
+    RtDeviceAddress args;  // out: uvec4 (x, y, 1, 0) per level
+    uint maxCount;
+    uint tileSize;
+    uint levels;      // levels 0 .. levels - 1
+    uint maxGroupsX;  // groups past it fold into x * y (CommandRecorder::dispatchGroups, linearGroupIndex)
+};
+
 RT_GPU_END
 
 #ifdef __cplusplus
 static_assert(sizeof(rt::gpu::ScanPush) == 56);
+static_assert(sizeof(rt::gpu::ScanArgsPush) == 32);
 static_assert(sizeof(rt::gpu::SegScanPush) == 56);
 static_assert(sizeof(rt::gpu::RunHeadsPush) == 32);
 static_assert(sizeof(rt::gpu::CompactPush) == 56);
