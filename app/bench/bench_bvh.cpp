@@ -313,9 +313,11 @@ private:
                 {name, n, "Mtris/s", mtris, "embree-low", lowMtris, "GPU total " + fmt(total) + " ms"});
             for (const char* stage : kStages)
                 reporter_.report({name + "/" + stage, n, "ms", g.stageMs[stage], "", 0, ""});
-            // The sort's own steps (summed over its passes): the largest stage, so worth seeing split.
+            // The stages' own steps (summed over passes and iterations), e.g. bvh/sort/scatter and the split
+            // list's bvh/hierarchy/markers: where a faster build would have to save.
             for (const auto& [stage, ms] : g.stageMs)
-                if (stage.rfind("bvh/sort/", 0) == 0) reporter_.report({name + "/" + stage, n, "ms", ms, "", 0, ""});
+                if (std::count(stage.begin(), stage.end(), '/') >= 2)
+                    reporter_.report({name + "/" + stage, n, "ms", ms, "", 0, ""});
             reporter_.report(
                 {name + "/bvh", n, "ms", total, "embree-low", low.buildMs, "GPU total; ratio < 1 is faster"});
             double sah = checkedSah(g.bvh, boxes, name);
