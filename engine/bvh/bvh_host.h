@@ -61,7 +61,8 @@ struct BvhHost {
 BvhHost makeTrivialBvh(std::span<const Aabb> primBoxes);
 
 // Turns every subtree of at most maxLeafSize triangles (except the root) into one leaf over its range of
-// primIndices, which must be contiguous (true of every builder here). The nodes that stay keep their
+// primIndices, which must be contiguous (true of the radix-tree builders and the CPU SAH builder, not of
+// PLOC, which refuses --max-leaf-size above 1). The nodes that stay keep their
 // relative order, so the root stays node 0 (what bvh/collapse does on the GPU).
 BvhHost collapseLeaves(const BvhHost& bvh, uint32_t maxLeafSize);
 
