@@ -39,6 +39,7 @@ RadixSort::RadixSort(const Context& ctx, const RadixSortOptions& options)
     }
     setup_ = ComputePipeline(
         ctx, PipelineDesc{"prims/radix_setup", ctx.subgroupSize(), sizeof(gpu::RadixSetupPush)});
+    dispatchArgs_ = Buffer(ctx, 16, MemoryUsage::DeviceLocal, "prims/radix-dispatch-args");
     for (uint32_t words = 1; words <= 2; ++words) {
         std::vector<uint32_t> spec = {shape_.rows, words, shape_.matchWithShuffles ? 1u : 0u};
         histogram_[words - 1] = ComputePipeline(
@@ -99,7 +100,9 @@ RadixSortResult RadixSort::record(CommandRecorder& rec, const RadixSortBuffers& 
     ElementCount scanCount =
         ElementCount::fromHost(chunksFor(count.host, shape_.chunkSize()) * gpu::kRadixBuckets);
     if (count.onDevice()) {
-        gpu::RadixSetupPush setup{count.device, histogramCount.address, count.max, shape_.chunkSize()};
+        gpu::RadixSetupPush setup{count.device,      histogramCount.address, dispatchArgs_.address(),
+                                  count.max,         shape_.chunkSize(),     shape_.subgroups,
+                                  rec.context().info().maxComputeWorkGroupCountX};
         rec.bind(setup_);
         rec.push(setup);
         rec.dispatch(1);
@@ -107,6 +110,14 @@ RadixSortResult RadixSort::record(CommandRecorder& rec, const RadixSortBuffers& 
         scanCount = ElementCount::fromDevice(histogramCount.address, maxHistogram);
     }
 
+    // Sized for the count: by the host, or by radix_setup for a count on the GPU.
+    auto dispatchChunks = [&] {
+        if (count.onDevice()) {
+            rec.dispatchIndirect(dispatchArgs_, 0);
+        } else {
+            rec.dispatchGroups(workgroups);
+        }
+    };
     const ComputePipeline& histogramPipeline = histogram_[keyWords - 1];
     const ComputePipeline& scatterPipeline = scatter_[keyWords - 1][keysOnly ? 0 : 1];
     for (uint32_t pass = 0; pass < passes; ++pass) {
@@ -126,7 +137,7 @@ RadixSortResult RadixSort::record(CommandRecorder& rec, const RadixSortBuffers& 
             auto stage = rec.scope("histogram");
             rec.bind(histogramPipeline);
             rec.push(push);
-            rec.dispatchGroups(workgroups);
+            dispatchChunks();
             rec.barrier();
         }
         scan_.record(rec, histogram, histogram, scanCount, ScanMode::Exclusive, scanScratch);
@@ -134,7 +145,7 @@ RadixSortResult RadixSort::record(CommandRecorder& rec, const RadixSortBuffers& 
             auto stage = rec.scope("scatter");
             rec.bind(scatterPipeline);
             rec.push(push);
-            rec.dispatchGroups(workgroups);
+            dispatchChunks();
             rec.barrier();
         }
     }

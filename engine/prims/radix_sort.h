@@ -8,6 +8,7 @@
 // 64). Stability is part of the contract: pairs with equal key bits keep their input order. Barrier contract:
 // see engine/prims/prims_common.h. Timing scope: "sort", with "histogram", "scan" and "scatter" inside.
 #include "engine/prims/prefix_scan.h"
+#include "engine/vk/buffer.h"
 #include "engine/prims/prims_common.h"
 #include "engine/vk/pipeline.h"
 
@@ -69,6 +70,9 @@ private:
     ComputePipeline setup_;
     ComputePipeline histogram_[2];  // by key words - 1
     ComputePipeline scatter_[2][2];  // by key words - 1, then 1 with values
+    // A count on the GPU: the histogram and scatter dispatch for it (prims/radix_setup), shared by the
+    // sorts recorded one after another (each one's barriers order its reads before the next one's write).
+    Buffer dispatchArgs_;
 };
 
 }  // namespace rt

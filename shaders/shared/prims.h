@@ -88,8 +88,11 @@ struct RadixPush {
 struct RadixSetupPush {
     RtDeviceAddress countAddress;
     RtDeviceAddress histogramCountAddress;
+    RtDeviceAddress dispatchArgs;  // out: uvec4 (x, y, 1, 0), the histogram and scatter dispatch for the count
     uint maxCount;
     uint chunkSize;
+    uint chunksPerGroup;  // subgroups per work-group: each owns one chunk
+    uint maxGroupsX;      // groups past it fold into x * y (linearGroupIndex)
 };
 
 // prims/copy: out[i] = in[i] for uvec4 elements, the bandwidth ceiling the benchmark compares against.
@@ -116,11 +119,11 @@ RT_GPU_END
 #ifdef __cplusplus
 static_assert(sizeof(rt::gpu::ScanPush) == 56);
 static_assert(sizeof(rt::gpu::ScanArgsPush) == 32);
+static_assert(sizeof(rt::gpu::RadixSetupPush) == 40);
 static_assert(sizeof(rt::gpu::SegScanPush) == 56);
 static_assert(sizeof(rt::gpu::RunHeadsPush) == 32);
 static_assert(sizeof(rt::gpu::CompactPush) == 56);
 static_assert(sizeof(rt::gpu::RadixPush) == 64);
-static_assert(sizeof(rt::gpu::RadixSetupPush) == 24);
 static_assert(sizeof(rt::gpu::CopyPush) == 24);
 #endif
 #endif
