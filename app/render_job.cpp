@@ -129,6 +129,7 @@ RenderResult runRenderJob(const Context& ctx, const CliOptions& options) {
         {"bvh/nodes", static_cast<double>(stats.bvhNodes)},
         {"bvh/bytes", static_cast<double>(stats.bvhBytes)},
         {"bvh/build_peak_bytes", static_cast<double>(stats.buildBytes)},
+        {"bvh/height", static_cast<double>(stats.bvhHeight)},
         {"trace/stack_entries", static_cast<double>(stats.traversalStack)},
         {"frame/primary_rays", static_cast<double>(options.width) * options.height * options.samplesPerPixel},
     };

@@ -331,12 +331,16 @@ private:
         }
     }
 
+    // Validates the tree and reports its height (inner nodes on the longest path: what sizes traversal
+    // stacks, and one measure of its shape) next to the SAH cost it returns.
     double checkedSah(const BvhHost& bvh, const std::vector<Aabb>& boxes, const std::string& what) {
-        std::string error = validateBvh(bvh, boxes);
+        BvhStats stats;
+        std::string error = validateBvh(bvh, boxes, &stats);
         if (!error.empty()) {
             std::fprintf(stderr, "rendertool-bench: %s: invalid tree: %s\n", what.c_str(), error.c_str());
             failed_ = true;
         }
+        reporter_.report({what + "/height", boxes.size(), "levels", double(stats.maxDepth), "", 0, ""});
         return sahCost(bvh);
     }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstddef>
 #include <optional>
 #include <vector>
 
@@ -17,6 +18,7 @@
 #include "engine/vk/buffer.h"
 #include "engine/vk/command_recorder.h"
 #include "engine/vk/context.h"
+#include "shaders/shared/bvh_build.h"
 
 namespace rt {
 
@@ -117,6 +119,7 @@ RgbaImage PreviewRenderer::render(const scene::Scene& scene, const PreviewSettin
         stats->bvhBytes = impl_->builder.bvhBytes();
         stats->buildBytes = impl_->builder.deviceBytes();
         stats->traversalStack = stackNeed;
+        impl_->builder.header().download(&stats->bvhHeight, 4, offsetof(gpu::BvhBuildHeader, treeHeight));
     }
     RgbaImage out;
     out.width = static_cast<int>(settings.width);

@@ -30,6 +30,7 @@ struct PreviewStats {
     uint64_t bvhBytes = 0;     // nodes + leaf order, as traversal keeps them
     uint64_t buildBytes = 0;   // every buffer of the build (its peak)
     uint32_t traversalStack = 0;
+    uint32_t bvhHeight = 0;    // inner nodes on the tree's longest root-to-leaf path, as the build measured it
 };
 
 class PreviewRenderer {
