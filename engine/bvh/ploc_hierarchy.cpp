@@ -38,9 +38,14 @@ void PlocHierarchy::reserve(uint32_t triangleCount) {
     if (triangleCount <= capacity_) return;
     const uint64_t n = std::max(triangleCount, 2u);
     const auto local = MemoryUsage::DeviceLocal;
+    // Release the old set first, so that growing never holds two at once.
     for (int side = 0; side < 2; ++side) {
         clusterSets_[side] = BindingSet();
         clusterTexels_[side] = TexelBufferView();
+        clusters_[side] = Buffer();
+    }
+    for (Buffer* b : {&nearestIds_, &keep_, &positions_, &state_, &scanScratch_}) *b = Buffer();
+    for (int side = 0; side < 2; ++side) {
         std::string name = std::string("bvh/ploc/clusters-") + (side == 0 ? "a" : "b");
         clusters_[side] = Buffer(ctx_, n * 32, local, name, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT);
         clusterTexels_[side] =
