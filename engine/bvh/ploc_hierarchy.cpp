@@ -17,16 +17,26 @@ PlocHierarchy::PlocHierarchy(const Context& ctx, uint32_t mortonBits)
       init_(ctx, PlocKernel::Init, mortonBits),
       nearest_(ctx, PlocKernel::Nearest, mortonBits),
       merge_(ctx, PlocKernel::Merge, mortonBits),
-      advance_(ctx, PlocKernel::Advance, mortonBits) {}
+      advance_(ctx, PlocKernel::Advance, mortonBits),
+      finish_(ctx, PlocKernel::Finish, mortonBits) {}
+
+namespace {
+// ceil(log2(ceil(n / 256))): the halvings that bring n clusters down to what ploc_finish takes.
+uint32_t halvingsToFinish(uint32_t triangleCount) {
+    uint32_t groups = (triangleCount + gpu::kBvhPlocFinishCount - 1) / gpu::kBvhPlocFinishCount;
+    return std::bit_width(std::max(groups, 1u) - 1);
+}
+}  // namespace
 
 uint32_t PlocHierarchy::plocIterations(uint32_t triangleCount) {
-    // 16 + 4 log2 n: 60 at 2k triangles, 84 at 128k, capped at kBvhPlocIterations (96) from 1M.
-    uint32_t log2n = std::bit_width(std::max(triangleCount, 2u) - 1);
-    return std::min(gpu::kBvhPlocIterations, 16 + 4 * log2n);
+    // 12 + 3 h for h halvings' worth of clusters: 24 at 2k triangles, 39 at 100k, 48 at 1M. Each iteration
+    // merges about a quarter of the clusters, so a count falls by 256x in about 20 of them.
+    uint32_t h = halvingsToFinish(triangleCount);
+    return h == 0 ? 0 : 12 + 3 * h;
 }
 
 uint32_t PlocHierarchy::forcedIterations(uint32_t triangleCount) {
-    return std::bit_width(std::max(triangleCount, 2u) - 1);  // ceil(log2 n) halvings reach one cluster
+    return halvingsToFinish(triangleCount);
 }
 
 uint64_t PlocHierarchy::requiredBytes(uint32_t triangleCount) const {
@@ -90,17 +100,24 @@ void PlocHierarchy::record(CommandRecorder& rec, VkDeviceAddress keys, VkDeviceA
     const VkDeviceAddress clusterCount = state_.address() + offsetof(gpu::BvhPlocState, clusterCount);
     const VkDeviceAddress nextCount = state_.address() + offsetof(gpu::BvhPlocState, nextCount);
 
+    rec.fill(state_, n, offsetof(gpu::BvhPlocState, clusterCount), 4);
     rec.fill(state_, n, offsetof(gpu::BvhPlocState, nextCount), 4);
+    rec.fill(state_, 0, offsetof(gpu::BvhPlocState, current), 4);
     rec.barrier();
     push.clustersOut = clusters_[0].address();
+    push.clustersA = clusters_[0].address();
+    push.clustersB = clusters_[1].address();
+    push.radius = kPlocRadius;
     init_.record(rec, push, state_, geometry);
+    push.outParity = 0;
     advance_.record(rec, push, state_);
     rec.barrier();
-    const uint32_t plocIters = plocIterations(n), iterations = depthBound(n);
+    const uint32_t plocIters = plocIterations(n), iterations = plocIters + forcedIterations(n);
     for (uint32_t it = 0; it < iterations; ++it) {
         const int in = static_cast<int>(it % 2), out = 1 - in;
         push.radius = it < plocIters ? kPlocRadius : 0;
         push.clustersOut = clusters_[out].address();
+        push.outParity = static_cast<uint32_t>(out);
         nearest_.record(rec, push, state_, clusterSets_[in].set());
         rec.barrier();
         scan_.record(rec, DeviceSpan(keep_), DeviceSpan(positions_), ElementCount::fromDevice(clusterCount, n),
@@ -110,6 +127,9 @@ void PlocHierarchy::record(CommandRecorder& rec, VkDeviceAddress keys, VkDeviceA
         advance_.record(rec, push, state_);
         rec.barrier();
     }
+    push.radius = kPlocRadius;
+    finish_.record(rec, push, state_);
+    rec.barrier();
 }
 
 }  // namespace rt

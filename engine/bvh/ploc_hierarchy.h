@@ -7,10 +7,12 @@
 // about binned-SAH quality (docs/bvh.md, "PLOC"), written straight into the traversal layout with its
 // boxes, parents and height.
 // The cluster count is known only on the GPU, so every pass of an iteration is dispatched indirectly from
-// it, and the whole build stays in the caller's one submit: iterationBound(n) iterations are recorded,
-// those past the end dispatch nothing. Every iteration merges at least one pair (shaders/bvh/
-// ploc_nearest.comp), but to bound the recorded work and the tree's depth, the last ceil(log2 n)
-// iterations pair clusters by position (i with i ^ 1), which halves any count that is left.
+// it, and the whole build stays in the caller's one submit: plocIterations(n) iterations are recorded,
+// those past the point where kBvhPlocFinishCount (256) clusters are left dispatch nothing, and ploc_finish
+// merges those in one work-group. Every iteration merges at least one pair (shaders/lib/ploc.glsl), but to
+// bound the recorded work and the tree's depth, forcedIterations(n) iterations after them pair clusters by
+// position (i with i ^ 1), which halves any count that is left down to 256, and ploc_finish does the same
+// after its own kBvhPlocFinishIterations.
 #include <cstdint>
 
 #include "engine/passes/ploc_pass.h"
@@ -31,13 +33,14 @@ class PlocHierarchy {
 public:
     PlocHierarchy(const Context& ctx, uint32_t mortonBits);
 
-    // Iterations of nearest-neighbour merging recorded for n triangles (more than the shared scenes need:
-    // 31-61 for 2k-110k triangles), and after them the forced pairings.
+    // Dispatched iterations of nearest-neighbour merging recorded for n triangles, until 256 clusters are
+    // left (a CPU model of the algorithm on the shared scenes gets there in 25-35 iterations at 100k
+    // triangles), and after them the forced pairings; 0 for n <= 256.
     static uint32_t plocIterations(uint32_t triangleCount);
     static uint32_t forcedIterations(uint32_t triangleCount);
     // Each iteration raises a subtree's height by at most one: the tree's depth bound.
     static uint32_t depthBound(uint32_t triangleCount) {
-        return plocIterations(triangleCount) + forcedIterations(triangleCount);
+        return plocIterations(triangleCount) + forcedIterations(triangleCount) + gpu::kBvhPlocFinishBound;
     }
 
     uint64_t requiredBytes(uint32_t triangleCount) const;
@@ -53,7 +56,7 @@ public:
 private:
     const Context& ctx_;
     PrefixScan scan_;
-    PlocPass init_, nearest_, merge_, advance_;
+    PlocPass init_, nearest_, merge_, advance_, finish_;
     uint32_t capacity_ = 0;
     Buffer clusters_[2];  // ping-pong, 2 texels per cluster
     TexelBufferView clusterTexels_[2];

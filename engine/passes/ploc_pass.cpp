@@ -15,6 +15,7 @@ const char* shaderOf(PlocKernel kernel) {
         case PlocKernel::Nearest: return "bvh/ploc_nearest";
         case PlocKernel::Merge: return "bvh/ploc_merge";
         case PlocKernel::Advance: return "bvh/ploc_advance";
+        case PlocKernel::Finish: return "bvh/ploc_finish";
     }
     return "";
 }
@@ -45,7 +46,8 @@ void PlocPass::record(CommandRecorder& rec, const gpu::BvhPlocPush& push, const 
     rec.push(push);
     switch (kernel_) {
         case PlocKernel::Init: rec.dispatchThreads(push.primCount); break;
-        case PlocKernel::Advance: rec.dispatch(1); break;
+        case PlocKernel::Advance:
+        case PlocKernel::Finish: rec.dispatch(1); break;
         default: rec.dispatchIndirect(state, offsetof(gpu::BvhPlocState, args)); break;
     }
 }

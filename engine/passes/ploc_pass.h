@@ -1,5 +1,5 @@
 #pragma once
-// The four kernels of bvh/hierarchy for --bvh ploc (shaders/bvh/ploc_*.comp), one class: they share one
+// The kernels of bvh/hierarchy for --bvh ploc (shaders/bvh/ploc_*.comp), one class: they share one
 // push block (gpu::BvhPlocPush) and differ only in their shader and in which descriptor set they read
 // (the geometry texels for init, a cluster array's texels for nearest and merge, none otherwise).
 // engine/bvh/ploc_hierarchy.h sequences them.
@@ -20,6 +20,7 @@ enum class PlocKernel {
     Nearest,  // ploc_nearest: each cluster's nearest neighbour and whether it survives (cluster texels)
     Merge,    // ploc_merge: nodes of the merged pairs and the compacted next array (reads the cluster texels)
     Advance,  // ploc_advance: the next iteration's cluster count and indirect dispatch
+    Finish,   // ploc_finish: the last few hundred clusters merged by one work-group
 };
 
 // The descriptor layout of a cluster array's set: one RGBA32F uniform texel buffer at binding 0.
@@ -30,7 +31,7 @@ public:
     PlocPass(const Context& ctx, PlocKernel kernel, uint32_t mortonBits);
     // Binds, pushes and dispatches; the caller owns the buffers, barriers and timing scope.
     // One thread per triangle (Init), or the dispatch in state.args (Nearest, Merge), or one
-    // invocation (Advance). `set`: the geometry texels for Init, a cluster set for Nearest and Merge.
+    // invocation (Advance), or one work-group (Finish). `set`: the geometry texels for Init, a cluster set for Nearest and Merge.
     void record(CommandRecorder& rec, const gpu::BvhPlocPush& push, const Buffer& state,
                 VkDescriptorSet set = VK_NULL_HANDLE) const;
 

@@ -1,34 +1,18 @@
 #version 460
 // bvh/hierarchy (--bvh ploc): each cluster's nearest neighbour among the `radius` clusters on either side
 // in the current (Morton-ordered) array, by the surface area of their union (Meister and Bittner 2018).
-// Ties are broken by a total order on pairs {a < b}: (area, b - a, a's parity, a). The globally smallest
-// pair is then each of its clusters' choice, so every iteration merges at least one pair; and where many
-// boxes are equal (all centre points at one point), (2a, 2a + 1) pairs up, so such runs halve each time.
+// Ties are broken by a total order on pairs (lib/ploc.glsl), which guarantees a merge per iteration.
 // radius 0 is the forced pairing that ends the build within a known depth: i takes i ^ 1.
 // Also decides which clusters survive the iteration (keep; the right one of a merging pair does not).
 // Contract: threads i < state.clusterCount (indirect); reads the cluster texels; writes nearest[i], keep[i].
 #extension GL_GOOGLE_include_directive : require
 #include "shared/bvh_build.h"
 #include "lib/common.glsl"
+#include "shared/bvh_node.h"
+#include "lib/ploc.glsl"
 
 layout(push_constant, scalar) uniform Push { BvhPlocPush pc; };
 layout(set = 0, binding = 0) uniform samplerBuffer clusters;
-
-// Half the surface area: enough to compare.
-float halfArea(vec3 lo, vec3 hi) {
-    vec3 e = hi - lo;
-    return e.x * e.y + e.y * e.z + e.z * e.x;
-}
-
-// Is pair {i, j} before pair {i, k} in the order above?
-bool pairBefore(float areaJ, uint i, uint j, float areaK, uint k) {
-    if (areaJ != areaK) return areaJ < areaK;
-    uint lowJ = min(i, j), lowK = min(i, k);
-    uint gapJ = max(i, j) - lowJ, gapK = max(i, k) - lowK;
-    if (gapJ != gapK) return gapJ < gapK;
-    if ((lowJ & 1u) != (lowK & 1u)) return (lowJ & 1u) < (lowK & 1u);
-    return lowJ < lowK;
-}
 
 // The cluster that cluster i picks (i itself only when it is alone).
 uint nearestOf(uint i, uint m) {
@@ -42,8 +26,8 @@ uint nearestOf(uint i, uint m) {
     for (uint j = first; j <= last; ++j) {
         vec3 otherLo = texelFetch(clusters, int(2u * j)).xyz;
         vec3 otherHi = texelFetch(clusters, int(2u * j + 1u)).xyz;
-        float area = halfArea(min(lo, otherLo), max(hi, otherHi));
-        bool better = j != i && (best == i || pairBefore(area, i, j, bestArea, best));
+        float area = plocHalfArea(min(lo, otherLo), max(hi, otherHi));
+        bool better = j != i && (best == i || plocPairBefore(area, i, j, bestArea, best));
         best = better ? j : best;
         bestArea = better ? area : bestArea;
     }

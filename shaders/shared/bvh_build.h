@@ -174,23 +174,29 @@ struct BvhCollapsePush {
 // subtree's inner nodes on its longest path. Iterations ping-pong between two cluster arrays.
 RT_GPU_CONST kBvhPlocHeightShift = 16u;
 RT_GPU_CONST kBvhPlocCountMask = 0xFFFFu;
-// PLOC iterations recorded before the forced pairing that bounds the depth (ploc_hierarchy.h).
-RT_GPU_CONST kBvhPlocIterations = 96u;
+// At most this many clusters are left to ploc_finish, which merges them in one work-group (shared memory
+// and barriers instead of a dispatch per iteration); it runs kBvhPlocFinishIterations nearest-neighbour
+// iterations and then forced pairings, kBvhPlocFinishBound iterations in all.
+RT_GPU_CONST kBvhPlocFinishCount = kBvhWorkgroupSize;
+RT_GPU_CONST kBvhPlocFinishIterations = 48u;
+RT_GPU_CONST kBvhPlocFinishBound = 56u;  // + log2(256) forced halvings
 
 // The iteration state on the GPU: the live cluster count and the indirect dispatch that covers it.
 struct BvhPlocState {
     uint clusterCount;  // m: clusters of the current iteration
     uint nextCount;     // the scan of keep's total: clusters after this iteration's merges
+    uint current;       // which cluster array (0: clustersA, 1: clustersB) holds the live clusters
     uint pad0;
-    uint pad1;
-    uvec4 args;         // xyz: the VkDispatchIndirectCommand for m threads, 0 groups once m <= 1
+    uvec4 args;         // xyz: the VkDispatchIndirectCommand for m threads, 0 groups once m <= kBvhPlocFinishCount
 };
 
-// One push block for the four PLOC kernels; each reads the fields its contract names.
+// One push block for the PLOC kernels; each reads the fields its contract names.
 struct BvhPlocPush {
     RtDeviceAddress keys;         // init: the sorted keys
     RtDeviceAddress primIds;      // init: out for 30-bit codes (leaf order), in for 63-bit ones
     RtDeviceAddress clustersOut;  // init, merge: 2 vec4 per cluster (the input is the texel set)
+    RtDeviceAddress clustersA;    // finish: the two cluster arrays (state.current picks the live one)
+    RtDeviceAddress clustersB;
     RtDeviceAddress nearest;      // nearest: out; merge: in; the chosen partner per cluster
     RtDeviceAddress keep;         // nearest: out; merge: in; 0 for the right cluster of a merged pair
     RtDeviceAddress positions;    // merge: the exclusive scan of keep (each survivor's new slot)
@@ -199,16 +205,16 @@ struct BvhPlocPush {
     RtDeviceAddress header;       // merge: out, treeHeight when it makes the root
     RtDeviceAddress state;        // BvhPlocState
     uint primCount;               // n
-    uint radius;                  // nearest: the search radius; 0 pairs cluster i with i ^ 1 (forced)
+    uint radius;                  // nearest, finish: the search radius; 0 pairs cluster i with i ^ 1 (forced)
     uint maxGroupsX;              // advance: the device's maxComputeWorkGroupCount[0]
-    uint pad0;
+    uint outParity;               // advance: the array (0 A, 1 B) the iteration before it wrote
 };
 
 RT_GPU_END
 
 #ifdef __cplusplus
 static_assert(sizeof(rt::gpu::BvhPlocState) == 32);
-static_assert(sizeof(rt::gpu::BvhPlocPush) == 96);
+static_assert(sizeof(rt::gpu::BvhPlocPush) == 112);
 static_assert(sizeof(rt::gpu::BvhBuildNode) == 24);
 static_assert(sizeof(rt::gpu::BvhBuildHeader) == 48);
 static_assert(sizeof(rt::gpu::BvhBoundsPush) == 16);
