@@ -53,10 +53,12 @@ public:
     // (one invocation and a barrier). record() does it itself.
     void recordDispatchArgs(CommandRecorder& rec, const prims_detail::ScanLevels& levels,
                             const ElementCount& count) const;
-
-private:
+    // One work-group per tile of `level`: for the count.max the plan was made for, or with `indirect` for
+    // the count recordDispatchArgs saw (for a primitive's own level-0 kernel with this scan's tile size).
     void dispatchLevel(CommandRecorder& rec, const prims_detail::ScanLevels& levels, uint32_t level,
                        bool indirect) const;
+
+private:
 
     prims_detail::PrimsShape shape_;
     bool timingScope_ = true;

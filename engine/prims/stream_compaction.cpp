@@ -38,9 +38,12 @@ void StreamCompaction::record(CommandRecorder& rec, DeviceSpan flags, DeviceSpan
         throw std::logic_error("StreamCompaction: uint64 elements must start at 8-byte aligned addresses");
 
     auto scope = rec.scope("compact");
+    // A count on the GPU: every dispatch sized for it, not for count.max (as PrefixScan::record does).
+    const bool indirect = count.onDevice();
+    if (indirect) scan_.recordDispatchArgs(rec, plan, count);
     if (plan.top() > 0) {
-        scan_.recordReduceLevel0(rec, plan, flags.address, count, /* normalize = */ true, scratch);
-        scan_.recordUpperLevels(rec, plan, count, scratch, keptCountAddress);
+        scan_.recordReduceLevel0(rec, plan, flags.address, count, /* normalize = */ true, scratch, indirect);
+        scan_.recordUpperLevels(rec, plan, count, scratch, keptCountAddress, indirect);
     }
     gpu::CompactPush push{};
     push.flags = flags.address;
@@ -53,7 +56,7 @@ void StreamCompaction::record(CommandRecorder& rec, DeviceSpan flags, DeviceSpan
     push.maxCount = count.max;
     rec.bind(compact_[static_cast<uint32_t>(element)]);
     rec.push(push);
-    rec.dispatchGroups(plan.groups(0));
+    scan_.dispatchLevel(rec, plan, 0, indirect);
     rec.barrier();
 }
 

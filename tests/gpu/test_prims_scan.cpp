@@ -4,6 +4,7 @@
 // Many sizes share one submit: the validation layer makes each submit slow on lavapipe.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <memory>
 #include <numeric>
 #include <random>
@@ -378,6 +379,45 @@ TEST_F(PrimsScanTest, StreamCompactionKeepsFlaggedElementsInOrder) {
             got.assign(words.begin(), words.begin() + kept);
         }
         EXPECT_TRUE(got == expected) << "n " << c->n << " element " << static_cast<int>(c->element);
+    }
+}
+
+// A GPU count far below the maximum the buffers were sized for (the ray sorter's live rays): the dispatches
+// are sized for the count, and what lies past it is neither read nor written.
+TEST_F(PrimsScanTest, StreamCompactionWithAGpuCountBelowItsMaximum) {
+    const uint32_t maxCount = 300000;
+    StreamCompaction compaction(ctx());
+    std::vector<uint32_t> flags = randomFlags(maxCount, 91, 0.3);
+    struct Case {
+        uint32_t count;
+        Buffer counts, out, scratch;
+    };
+    std::vector<std::unique_ptr<Case>> cases;
+    Buffer flagsBuffer = makeBuffer(ctx(), flags, "test/compact-flags");
+    CommandRecorder rec(ctx());
+    for (uint32_t count : {0u, 1u, 777u, 5000u, 123457u}) {
+        auto c = std::make_unique<Case>();
+        c->count = count;
+        c->counts = makeBuffer(ctx(), std::vector<uint32_t>{count, kSentinel}, "test/compact-count");
+        c->out = makeBuffer(ctx(), std::vector<uint32_t>(maxCount, kSentinel), "test/compact-out");
+        c->scratch = Buffer(ctx(), std::max<VkDeviceSize>(compaction.scratchBytes(maxCount), 4),
+                            MemoryUsage::DeviceLocal, "test/compact-scratch");
+        compaction.record(rec, flagsBuffer, DeviceSpan(), CompactElement::Index, c->out,
+                          ElementCount::fromDevice(c->counts.address(), maxCount), c->counts.address() + 4,
+                          c->scratch);
+        cases.push_back(std::move(c));
+    }
+    rec.submitAndWait();
+    for (const auto& c : cases) {
+        std::vector<uint32_t> expected;
+        for (uint32_t i = 0; i < c->count; ++i)
+            if (flags[i] != 0) expected.push_back(i);
+        uint32_t kept = readBack<uint32_t>(c->counts, 2)[1];
+        ASSERT_EQ(kept, expected.size()) << "count " << c->count;
+        std::vector<uint32_t> got = readBack<uint32_t>(c->out, maxCount);
+        EXPECT_TRUE(std::equal(expected.begin(), expected.end(), got.begin())) << "count " << c->count;
+        EXPECT_TRUE(std::all_of(got.begin() + kept, got.end(), [](uint32_t w) { return w == kSentinel; }))
+            << "wrote past the kept elements, count " << c->count;
     }
 }
 
