@@ -6,6 +6,7 @@
 #include "engine/vk/buffer.h"
 #include "engine/vk/command_recorder.h"
 #include "engine/vk/context.h"
+#include "engine/vk/group_order.h"
 #include "shaders/shared/ray.h"
 
 namespace rt {
@@ -106,11 +107,14 @@ void TraceKernelPass::record(CommandRecorder& rec, const TraceGeometryView& geom
     }
     push.rayCount = launch.rayCount;
     push.rootIndex = geometry.rootIndex;
+    uint64_t groups = (n + pipeline_.workgroupSize() - 1) / pipeline_.workgroupSize();
+    push.groupStride = interleavedGroupStride(groups);
+    push.groupCount = static_cast<uint32_t>(groups);
     auto scope = rec.scope(scopeName);
     rec.bind(pipeline_);
     rec.bindSet(geometry.set);
     rec.push(push);
-    rec.dispatchThreads(n);
+    rec.dispatchGroups(groups);
 }
 
 }  // namespace rt

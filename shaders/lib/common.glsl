@@ -17,6 +17,15 @@ layout(constant_id = 1) const uint kSubgroupSize = 32;
 uint linearGroupIndex() { return gl_WorkGroupID.x + gl_WorkGroupID.y * gl_NumWorkGroups.x; }
 uint linearInvocationIndex() { return linearGroupIndex() * kWorkgroupSize + gl_LocalInvocationIndex; }
 
+// The data block of this work-group under engine/vk/group_order.h's interleaved order: block
+// (g * stride) mod groupCount for the dispatch's groupCount work-groups (stride coprime to it, so every
+// block is taken once). Groups past groupCount keep their own index, which lies past the data.
+uint interleavedGroupIndex(uint stride, uint groupCount) {
+    uint g = linearGroupIndex();
+    if (g >= groupCount) return g;
+    return uint((uint64_t(g) * uint64_t(stride)) % uint64_t(groupCount));
+}
+
 layout(buffer_reference, std430, buffer_reference_align = 4) buffer UintArray { uint v[]; };
 layout(buffer_reference, std430, buffer_reference_align = 8) buffer Uint64Array { uint64_t v[]; };
 layout(buffer_reference, std430, buffer_reference_align = 4) buffer FloatArray { float v[]; };

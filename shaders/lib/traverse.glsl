@@ -415,12 +415,21 @@ uint traceAnyHit(Ray ray, bool valid, uint root, inout TraceCounters c, out bool
     return traceRay(ray, valid, root, true, c, truncated).triangle;
 }
 
+// The ray this invocation traces: its work-group's block in the interleaved order of TracePush.
+uint traceRayIndex(TracePush p) {
+    return interleavedGroupIndex(p.groupStride, p.groupCount) * kWorkgroupSize + gl_LocalInvocationIndex;
+}
+
 // Statistics epilogue, in uniform control flow (every lane of the subgroup, traced or not): sums the
-// counters over the subgroup and writes its TraceGroupStats, for subgroups that hold rays < rayCapacity.
-void traceWriteGroupStats(TraceCounters c, uint64_t groupStats, uint rayCapacity) {
+// counters over the subgroup and writes its TraceGroupStats (indexed by ray index / subgroup size), for
+// subgroups that hold rays < rayCapacity.
+void traceWriteGroupStats(TraceCounters c, TracePush p) {
     if (!kTraceStatistics) return;
+    uint64_t groupStats = p.groupStats;
+    uint rayCapacity = p.rayCount;
     uvec4 sums = subgroupAdd(uvec4(c.nodeIterations, c.nodeActiveLanes, c.leafIterations, c.leafActiveLanes));
-    uint subgroup = linearGroupIndex() * (kWorkgroupSize / gl_SubgroupSize) + gl_SubgroupID;
+    uint subgroup = interleavedGroupIndex(p.groupStride, p.groupCount) * (kWorkgroupSize / gl_SubgroupSize) +
+                    gl_SubgroupID;
     if (subgroupElect() && subgroup * gl_SubgroupSize < rayCapacity)
         TraceGroupStatsArray(groupStats).v[subgroup] = TraceGroupStats(sums.x, sums.y, sums.z, sums.w);
 }

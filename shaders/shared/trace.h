@@ -54,6 +54,11 @@ struct TracePush {
                                  // finished (lavapipe's 65535-iteration loop limiter, see lib/traverse.glsl)
     uint rayCount;
     uint rootIndex;              // kBvhRootIndex; kBvhInvalidIndex makes every ray miss without traversal
+    // Work-group g traces the rays of block (g * groupStride) mod groupCount, groupCount being the
+    // work-groups dispatched (engine/vk/group_order.h: lavapipe's threads each take a contiguous run of
+    // work-groups, and rays in image order make some runs far busier than others).
+    uint groupStride;
+    uint groupCount;
 };
 
 struct TraceRayStats {
@@ -88,7 +93,7 @@ struct TraceGatherPush {
 RT_GPU_END
 
 #ifdef __cplusplus
-static_assert(sizeof(rt::gpu::TracePush) == 56);
+static_assert(sizeof(rt::gpu::TracePush) == 64);
 static_assert(sizeof(rt::gpu::TraceRayStats) == 16);
 static_assert(sizeof(rt::gpu::TraceGroupStats) == 16);
 static_assert(sizeof(rt::gpu::TraceGatherPush) == 64);

@@ -13,7 +13,7 @@ bool traceAlphaAccepts(uint triangleId, vec2 barycentrics) { return barycentrics
 layout(push_constant, scalar) uniform Push { TracePush pc; };
 
 void main() {
-    uint i = linearInvocationIndex();
+    uint i = traceRayIndex(pc);
     TraceCounters c = traceCountersZero();
     bool valid = i < pc.rayCount;
     Ray ray = Ray(vec4(0.0), vec4(0.0, 0.0, 1.0, 0.0));

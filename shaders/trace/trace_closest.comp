@@ -11,7 +11,7 @@
 layout(push_constant, scalar) uniform Push { TracePush pc; };
 
 void main() {
-    uint i = linearInvocationIndex();
+    uint i = traceRayIndex(pc);
     uint count = pc.rayCount;
     if (pc.rayCountAddress != 0) count = min(count, UintArray(pc.rayCountAddress).v[0]);
     TraceCounters c = traceCountersZero();
@@ -26,5 +26,5 @@ void main() {
         if (kTraceStatistics)
             TraceRayStatsArray(pc.rayStats).v[i] = TraceRayStats(c.nodes, c.triangles, c.iterations, 0u);
     }
-    traceWriteGroupStats(c, pc.groupStats, pc.rayCount);
+    traceWriteGroupStats(c, pc);
 }
