@@ -65,14 +65,14 @@ struct LbvhBuilder::Impl {
     uint32_t triangleCount = 0;  // of the last recorded build
     Buffer header;
     Buffer keys, primIds, keysAlt, primIdsAlt, sortScratch;
-    Buffer buildNodes, leafParents, visitCounts, siblingBounds;
+    Buffer buildNodes, leafParents, visitCounts;
     Buffer nodes, parents;
     // --max-leaf-size > 1: the full tree that bvh/collapse reduces into nodes/parents.
     Buffer treeNodes, treeParents, ranges, keep, newIds, scanScratch;
 
     std::vector<Buffer*> all() {
         return {&header,      &keys,        &primIds,       &keysAlt, &primIdsAlt, &sortScratch, &buildNodes,
-                &leafParents, &visitCounts, &siblingBounds, &nodes,   &parents,    &treeNodes,   &treeParents,
+                &leafParents, &visitCounts, &nodes,   &parents,    &treeNodes,   &treeParents,
                 &ranges,      &keep,        &newIds,        &scanScratch};
     }
 };
@@ -98,9 +98,9 @@ void LbvhBuilder::reserve(uint32_t triangleCount) {
     const bool split = options_.builder == BuilderKind::SplitList;
     const bool karras = options_.builder == BuilderKind::Karras;
     // Per triangle: keys twice, ids (twice when they are the sort's values), (split list) leaf parents; per
-    // inner node: (split list) build node or (karras) sibling bounds, (both) visit word, node, parent.
+    // inner node: (split list) build node and visit count or (karras) 64-bit visit word, node, parent.
     uint64_t need = 48 + n * (2 * keyBytes + (sortIds ? 8 : 4) + (split ? 4 : 0)) +
-                    inner * ((split ? 24 : 0) + (karras ? 16 : 0) + (m.ploc ? 0 : 4) + 64 + 4) +
+                    inner * ((split ? 24 + 4 : 0) + (karras ? 8 : 0) + 64 + 4) +
                     (options_.maxLeafSize > 1 ? inner * (64 + 4 + 8 + 4 + 4) : 0) +
                     m.sort.scratchBytes(static_cast<uint32_t>(n));
     if (m.splitList) need += m.splitList->requiredBytes(static_cast<uint32_t>(n), m.sort);
@@ -124,10 +124,9 @@ void LbvhBuilder::reserve(uint32_t triangleCount) {
     if (split) {
         m.buildNodes = Buffer(ctx, inner * sizeof(gpu::BvhBuildNode), local, "bvh/build-nodes");
         m.leafParents = Buffer(ctx, n * 4, local, "bvh/leaf-parents");
-    } else if (karras) {
-        m.siblingBounds = Buffer(ctx, inner * 16, local, "bvh/sibling-bounds");
     }
-    if (!m.ploc) m.visitCounts = Buffer(ctx, inner * 4, local, "bvh/visit-counts");
+    // karras: 64-bit visit words (lbvh_bottom_up.comp); split list: 32-bit visit counts (lbvh_boxes.comp).
+    if (!m.ploc) m.visitCounts = Buffer(ctx, inner * (karras ? 8 : 4), local, "bvh/visit-counts");
     m.nodes = Buffer(ctx, inner * sizeof(gpu::BvhNode), local, "bvh/nodes");
     m.parents = Buffer(ctx, inner * 4, local, "bvh/parents");
     if (options_.maxLeafSize > 1) {
@@ -231,7 +230,7 @@ void LbvhBuilder::recordTree(CommandRecorder& rec, VkDescriptorSet texels, uint3
         // reports the same six stages.
         {
             auto scope = rec.scope("hierarchy");
-            if (n >= 2) rec.fill(m.visitCounts, 0u, 0, uint64_t(n - 1) * 4);
+            if (n >= 2) rec.fill(m.visitCounts, 0u, 0, uint64_t(n - 1) * 8);
             fillNodeCount();
             m.root->record(rec,
                            gpu::BvhRootPush{m.keys.address(), m.primIds.address(), m.nodes.address(),
@@ -242,8 +241,7 @@ void LbvhBuilder::recordTree(CommandRecorder& rec, VkDescriptorSet texels, uint3
                 m.bottomUp->record(
                     rec,
                     gpu::BvhBottomUpPush{m.keys.address(), m.primIds.address(), treeNodes.address(),
-                                         treeParents.address(), m.visitCounts.address(),
-                                         m.siblingBounds.address(), m.header.address(),
+                                         treeParents.address(), m.visitCounts.address(), m.header.address(),
                                          collapse ? m.ranges.address() : 0, collapse ? m.keep.address() : 0, n,
                                          options_.maxLeafSize},
                     texels);

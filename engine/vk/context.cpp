@@ -175,6 +175,7 @@ DeviceInfo describeDevice(VkPhysicalDevice pd, uint32_t index) {
     if (family < 0) missing("a compute queue");
     if (!f12.bufferDeviceAddress) missing("the bufferDeviceAddress feature");
     if (!f12.scalarBlockLayout) missing("the scalarBlockLayout feature");
+    if (!f12.shaderBufferInt64Atomics) missing("the shaderBufferInt64Atomics feature");
     if (!features.features.shaderInt64) missing("the shaderInt64 feature");
     if (!(props11.subgroupSupportedStages & VK_SHADER_STAGE_COMPUTE_BIT)) missing("subgroup operations in compute shaders");
     if ((props11.subgroupSupportedOperations & needOps) != needOps)
@@ -395,6 +396,7 @@ void Context::createDevice() {
     VkPhysicalDeviceVulkan12Features f12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
     f12.bufferDeviceAddress = VK_TRUE;
     f12.scalarBlockLayout = VK_TRUE;
+    f12.shaderBufferInt64Atomics = VK_TRUE;  // the karras build's 64-bit visit words
     f12.pNext = subgroupSizeControl_ ? &sizeControl : nullptr;
     VkPhysicalDeviceFeatures2 features{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
     features.features.shaderInt64 = VK_TRUE;

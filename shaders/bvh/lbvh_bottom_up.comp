@@ -7,19 +7,22 @@
 // the node that splits at r when delta(r, r + 1) > delta(l - 1, l), else the right child of the node that
 // splits at l - 1 (delta = common prefix of the augmented keys, lib/morton.glsl; -1 past either end; the
 // two are never equal). Node ids are split positions, so the parent's id is known at once. The thread
-// writes its child slot in the parent, and the far end of its range with the delta there into its side's
-// siblingBounds word of the parent, then exchanges the parent's visit word: the first child to arrive stops, the second
-// reads the sibling's slot and bound, so it knows the parent's box and range, and goes on. No thread waits
-// for another (work-groups make no forward-progress promise). The visit word carries the first child's
-// height + 1 (leaves 0), so the root's height, the traversal stack bound, comes for free.
+// writes its child slot in the parent, then swaps into the parent's 64-bit visit word the far end of its
+// range, the delta there and its height: the first child to arrive gets 0 back and stops; the second gets
+// its sibling's far end, delta and height in the same atomic, reads the sibling's slot for its box, so it
+// knows the parent's box and range, and goes on. No thread waits for another (work-groups make no
+// forward-progress promise). The root's height, the traversal stack bound, comes for free.
+// One 64-bit exchange instead of a separate bound store, a 32-bit exchange and a bound load: on llvmpipe
+// each is a loop over the lanes, and the bound array's lines were cold (spheres-1M bvh/hierarchy, docs/bvh.md).
 // Loads and stores go through 64-bit words where two 32-bit fields sit side by side: llvmpipe executes
 // every component of a global access as its own loop over the lanes, so this halves those loops.
-// Contract: reads keys[n] (sorted), the geometry texels, for 63-bit codes primIds, header.rootSplit (lbvh_root.comp); visitCounts[n - 1]
-// zeroed by the caller; writes every child slot of nodes[n - 1], for 30-bit codes primIds[n] (from the keys), parents[1 .. n - 2] (bvh_node.h ids; the
-// root's is lbvh_root's), siblingBounds as scratch, header.treeHeight, and with spec constant 4 keep[n - 1]
+// Contract: reads keys[n] (sorted), the geometry texels, for 63-bit codes primIds, header.rootSplit (lbvh_root.comp); visitWords[n - 1]
+// zeroed by the caller (scratch); writes every child slot of nodes[n - 1], for 30-bit codes primIds[n] (from the keys), parents[1 .. n - 2] (bvh_node.h ids; the
+// root's is lbvh_root's), header.treeHeight, and with spec constant 4 keep[n - 1]
 // and ranges[n - 1] for bvh/collapse. Runs only for n >= 2.
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_shuffle : require
+#extension GL_EXT_shader_atomic_int64 : require
 #include "shared/bvh_build.h"
 #include "shared/bvh_node.h"
 #include "lib/common.glsl"
@@ -76,8 +79,7 @@ void main() {
     if (k >= n || n < 2u) return;
     uint rootSplit = BvhBuildHeaderRef(pc.header).h.rootSplit;
     Words64 slots = Words64(pc.nodes);
-    Words64 bounds = Words64(pc.siblingBounds);
-    UintArray visits = UintArray(pc.visitCounts);
+    Uint64Array visits = Uint64Array(pc.visitWords);
     Words32 parents = Words32(pc.parents);
 
     // The leaf: its box and the deltas just outside its range [k, k].
@@ -139,13 +141,16 @@ void main() {
         uint w = 8u * node + (left ? 0u : 4u);
         writeChildSlot(slots, node, left, lo, hi, ref, count);
         if (count == 0u) parents.v[ref] = node | (left ? 0u : kBvhParentRightBit);
+        // (far end, (delta there + 1) | (height + 1) << 8): never 0, as height + 1 >= 1. Deltas stay
+        // below 96 and heights below kMaxSteps + 2, so each fits its byte.
         uint farDelta = uint((left ? deltaLeft : deltaRight) + 1);  // + 1: -1 past either end
-        bounds.v[2u * node + (left ? 0u : 1u)] = packUint2x32(uvec2(left ? l : r, farDelta));
-        if (kDivergentBarriers) memoryBarrierBuffer();  // release the slot and bound just written
-        uint sibling = atomicExchange(visits.v[node], height + 1u);
-        if (sibling == 0u) break;  // the other child finishes this node
+        uint64_t mine = packUint2x32(uvec2(left ? l : r, farDelta | ((height + 1u) << 8)));
+        if (kDivergentBarriers) memoryBarrierBuffer();  // release the slot just written
+        uvec2 theirs = unpackUint2x32(atomicExchange(visits.v[node], mine));
+        if (theirs.y == 0u) break;  // the other child finishes this node
         if (kDivergentBarriers) memoryBarrierBuffer();  // acquire the sibling's
-        uvec2 far = unpackUint2x32(bounds.v[2u * node + (left ? 1u : 0u)]);
+        uvec2 far = uvec2(theirs.x, theirs.y & 0xFFu);
+        uint sibling = theirs.y >> 8;  // its height + 1
         vec3 siblingLo, siblingHi;
         loadBox(pc.nodes, w ^ 4u, siblingLo, siblingHi);
         lo = min(lo, siblingLo);

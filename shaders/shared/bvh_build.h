@@ -145,8 +145,8 @@ struct BvhBottomUpPush {
     RtDeviceAddress primIds;        // sorted position -> triangle id: read for 63-bit codes, written for 30
     RtDeviceAddress nodes;          // out: every child slot of the n - 1 BvhNode
     RtDeviceAddress parents;        // out: n - 1 uint, parent | kBvhParentRightBit (the root's by BvhRootPush)
-    RtDeviceAddress visitCounts;    // n - 1 uint, zeroed before the pass
-    RtDeviceAddress siblingBounds;  // 2 (n - 1) uvec2 scratch, per child: its far range end, delta there + 1
+    RtDeviceAddress visitWords;     // n - 1 uint64, zeroed before the pass: the first child's far range
+                                    // end, delta there + 1 and height + 1 (lbvh_bottom_up.comp)
     RtDeviceAddress header;         // reads rootSplit, writes treeHeight
     RtDeviceAddress ranges;         // out with --max-leaf-size > 1: uvec2 (first, last) per node
     RtDeviceAddress keep;           // out with --max-leaf-size > 1: 1 = stays a node
@@ -227,7 +227,7 @@ static_assert(sizeof(rt::gpu::BvhBoxesPush) == 64);
 static_assert(sizeof(rt::gpu::BvhLayoutPush) == 72);
 static_assert(sizeof(rt::gpu::BvhCollapsePush) == 64);
 static_assert(sizeof(rt::gpu::BvhRootPush) == 48);
-static_assert(sizeof(rt::gpu::BvhBottomUpPush) == 80);
+static_assert(sizeof(rt::gpu::BvhBottomUpPush) == 72);
 #else
 layout(buffer_reference, scalar, buffer_reference_align = 4) buffer BvhBuildNodeArray { BvhBuildNode v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 16) buffer BvhBuildHeaderRef { BvhBuildHeader h; };
