@@ -71,9 +71,9 @@ struct LbvhBuilder::Impl {
     Buffer treeNodes, treeParents, ranges, keep, newIds, scanScratch;
 
     std::vector<Buffer*> all() {
-        return {&header,      &keys,        &primIds,       &keysAlt, &primIdsAlt, &sortScratch, &buildNodes,
-                &leafParents, &visitCounts, &nodes,   &parents,    &treeNodes,   &treeParents,
-                &ranges,      &keep,        &newIds,        &scanScratch};
+        return {&header,      &keys,        &primIds,     &keysAlt, &primIdsAlt, &sortScratch,
+                &buildNodes,  &leafParents, &visitCounts, &nodes,   &parents,    &treeNodes,
+                &treeParents, &ranges,      &keep,        &newIds,  &scanScratch};
     }
 };
 

@@ -6,7 +6,8 @@
 namespace rt {
 
 uint32_t interleavedGroupStride(uint64_t groupCount) {
-    if (groupCount > UINT32_MAX) throw std::invalid_argument("interleavedGroupStride: more than 2^32 work-groups");
+    if (groupCount > UINT32_MAX)
+        throw std::invalid_argument("interleavedGroupStride: more than 2^32 work-groups");
     if (groupCount < 3) return 1;
     // 0.618... = 1 / golden ratio: the multiples of it modulo 1 are the most evenly spread sequence.
     auto stride = static_cast<uint64_t>(static_cast<double>(groupCount) * 0.6180339887498949);

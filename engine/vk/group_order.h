@@ -3,7 +3,7 @@
 // misses costs a few node steps, one into a dense mesh hundreds). lavapipe hands each worker thread one
 // fixed contiguous block of work-groups, so with rays in image order one thread can get the busy half
 // of the image and the other wait (measured on the trace bench: the busier half of the work-groups held
-// 54-78 % of the loop iterations). Work-group g therefore takes data block (g * stride) mod count with a
+// up to 78 % of the loop iterations). Work-group g therefore takes data block (g * stride) mod count with a
 // stride near count / golden ratio, coprime to count: a permutation under which every contiguous run of
 // work-groups samples the whole range evenly, whatever the number of threads. Devices that schedule
 // work-groups dynamically lose nothing: a block is still one work-group's consecutive items.
