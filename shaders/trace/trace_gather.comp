@@ -10,21 +10,32 @@
 
 layout(push_constant, scalar) uniform Push { TraceGatherPush pc; };
 
+// Everything moves as 64-bit words: llvmpipe runs each component of a buffer access as its own loop over
+// the lanes, so a vec4 costs two such loops instead of four (a triangle slot 16 loops instead of 27, a
+// node copy 16 instead of 32).
+uvec4 loadWords(Uint64Array a, uint i) {
+    return uvec4(unpackUint2x32(a.v[2u * i]), unpackUint2x32(a.v[2u * i + 1u]));
+}
+void storeWords(Uint64Array a, uint i, uvec4 value) {
+    a.v[2u * i] = packUint2x32(value.xy);
+    a.v[2u * i + 1u] = packUint2x32(value.zw);
+}
+
 void main() {
     uint i = linearInvocationIndex();
     if (i < pc.slotCount) {
         uint tri = UintArray(pc.primIndices).v[i];
-        UintArray indices = UintArray(pc.triangles);
-        Vec4Array positions = Vec4Array(pc.positions);
+        uvec4 corner = loadWords(Uint64Array(pc.triangles), tri);
+        Uint64Array positions = Uint64Array(pc.positions);
         uint flags = pc.flags != 0 ? UintArray(pc.flags).v[tri] : 0u;
-        Vec4Array texels = Vec4Array(pc.texels);
-        texels.v[3 * i + 0] = vec4(positions.v[indices.v[4 * tri + 0]].xyz, uintBitsToFloat(tri));
-        texels.v[3 * i + 1] = vec4(positions.v[indices.v[4 * tri + 1]].xyz, uintBitsToFloat(flags));
-        texels.v[3 * i + 2] = vec4(positions.v[indices.v[4 * tri + 2]].xyz, 0.0);
+        Uint64Array texels = Uint64Array(pc.texels);
+        storeWords(texels, 3u * i + 0u, uvec4(loadWords(positions, corner.x).xyz, tri));
+        storeWords(texels, 3u * i + 1u, uvec4(loadWords(positions, corner.y).xyz, flags));
+        storeWords(texels, 3u * i + 2u, uvec4(loadWords(positions, corner.z).xyz, 0u));
     }
     if (pc.nodesIn != 0 && i < pc.nodeCount) {
-        Vec4Array src = Vec4Array(pc.nodesIn);
-        Vec4Array dst = Vec4Array(pc.nodesOut);
-        for (uint k = 0; k < 4; ++k) dst.v[4 * i + k] = src.v[4 * i + k];
+        Uint64Array src = Uint64Array(pc.nodesIn);
+        Uint64Array dst = Uint64Array(pc.nodesOut);
+        for (uint k = 0u; k < 8u; ++k) dst.v[8u * i + k] = src.v[8u * i + k];
     }
 }
