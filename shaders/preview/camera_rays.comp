@@ -23,5 +23,5 @@ void main() {
     Ray ray;
     ray.originTMin = vec4(pc.origin.xyz, 0.0);
     ray.directionTMax = vec4(dir, uintBitsToFloat(0x7f800000u));  // tMax = +inf
-    RayArray(pc.rays).v[pixel] = ray;
+    storeRayWords(pc.rays, pixel, ray);
 }
