@@ -19,7 +19,8 @@ void BoundsPass::record(CommandRecorder& rec, const GpuSceneGeometry& geometry, 
     rec.bind(pipelines_[overVertices ? 1 : 0]);
     rec.bindSet(geometry.texels.set());
     rec.push(push);
-    rec.dispatchThreads(push.count);
+    rec.dispatchThreads((uint64_t{push.count} + gpu::kBvhBoundsItemsPerInvocation - 1) /
+                        gpu::kBvhBoundsItemsPerInvocation);
 }
 
 }  // namespace rt

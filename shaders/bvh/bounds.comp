@@ -1,6 +1,6 @@
 #version 460
 // bvh/bounds, step 1 of the LBVH build: the scene box as a GPU reduction over the triangles' boxes:
-// subgroup min/max, then one set of global atomicMin/atomicMax per subgroup on ordered-uint keys
+// per-invocation folds, subgroup min/max, then one set of global atomicMin/atomicMax per subgroup on ordered-uint keys
 // (lib/aabb.glsl), so neither float atomics nor a second dispatch nor work-group barriers are needed.
 // Triangle boxes and centre points are not stored: bvh/morton and the leaf steps of the hierarchy passes
 // recompute them from the geometry texels (lib/geometry_texels.glsl), which on this machine costs less
@@ -22,19 +22,26 @@ layout(push_constant, scalar) uniform Push { BvhBoundsPush pc; };
 layout(constant_id = 2) const bool kOverVertices = false;
 
 void main() {
-    uint i = linearInvocationIndex();
-    uvec3 minKey = uvec3(0xFFFFFFFFu);
-    uvec3 maxKey = uvec3(0u);
-    if (i < pc.count) {
-        vec3 lo, hi;
+    // Each invocation folds kBvhBoundsItemsPerInvocation items, the work-group's block one row of
+    // kWorkgroupSize consecutive items at a time, so each subgroup issues its six global atomics once per
+    // that many items: on lavapipe the two threads' atomics on the one header line were most of the pass.
+    uint base = linearGroupIndex() * kWorkgroupSize * kBvhBoundsItemsPerInvocation + gl_LocalInvocationIndex;
+    vec3 lo = vec3(1.0 / 0.0), hi = vec3(-1.0 / 0.0);
+    for (uint k = 0u; k < kBvhBoundsItemsPerInvocation; ++k) {
+        uint i = base + k * kWorkgroupSize;
+        if (i >= pc.count) break;
+        vec3 itemLo, itemHi;
         if (kOverVertices) {
-            lo = hi = geometryVertex(i);
+            itemLo = itemHi = geometryVertex(i);
         } else {
-            geometryTriangleBox(i, lo, hi);
+            geometryTriangleBox(i, itemLo, itemHi);
         }
-        minKey = orderedKeyFromVec3(lo);
-        maxKey = orderedKeyFromVec3(hi);
+        lo = min(lo, itemLo);
+        hi = max(hi, itemHi);
     }
+    bool any = base < pc.count;
+    uvec3 minKey = any ? orderedKeyFromVec3(lo) : uvec3(0xFFFFFFFFu);
+    uvec3 maxKey = any ? orderedKeyFromVec3(hi) : uvec3(0u);
     minKey = subgroupMin(minKey);
     maxKey = subgroupMax(maxKey);
     if (subgroupElect() && minKey.x != 0xFFFFFFFFu) {

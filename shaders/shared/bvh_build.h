@@ -11,6 +11,7 @@ RT_GPU_BEGIN
 // 64 in the hierarchy and box passes (fewer work-group launches); GPUs do not mind either way.
 RT_GPU_CONST kBvhWorkgroupSize = 256;
 RT_GPU_CONST kBvhReduceWorkgroupSize = 256;
+RT_GPU_CONST kBvhBoundsItemsPerInvocation = 16u;  // bvh/bounds: items each invocation folds
 // Child references in BvhBuildNode: kBvhLeafFlag | sorted position for a leaf, else a builder node id.
 RT_GPU_CONST kBvhLeafFlag = 0x80000000u;
 RT_GPU_CONST kBvhCentroidBarycenter = 0u;
