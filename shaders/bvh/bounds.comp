@@ -1,7 +1,8 @@
 #version 460
 // bvh/bounds, step 1 of the LBVH build: the scene box as a GPU reduction over the triangles' boxes:
-// per-invocation folds, subgroup min/max, then one set of global atomicMin/atomicMax per subgroup on ordered-uint keys
-// (lib/aabb.glsl), so neither float atomics nor a second dispatch nor work-group barriers are needed.
+// per-invocation folds, subgroup min/max, then one set of global atomicMin/atomicMax per subgroup on
+// ordered-uint keys (lib/aabb.glsl), so neither float atomics nor a second dispatch nor work-group
+// barriers are needed.
 // Triangle boxes and centre points are not stored: bvh/morton and the leaf steps of the hierarchy passes
 // recompute them from the geometry texels (lib/geometry_texels.glsl), which on this machine costs less
 // than a 48-byte write here and the reads there (docs/bvh.md, "Round 2").

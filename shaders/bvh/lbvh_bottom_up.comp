@@ -13,13 +13,15 @@
 // knows the parent's box and range, and goes on. No thread waits for another (work-groups make no
 // forward-progress promise). The root's height, the traversal stack bound, comes for free.
 // One 64-bit exchange instead of a separate bound store, a 32-bit exchange and a bound load: on llvmpipe
-// each is a loop over the lanes, and the bound array's lines were cold (spheres-1M bvh/hierarchy, docs/bvh.md).
+// each is a loop over the lanes, and the bound array's lines were cold (spheres-1M bvh/hierarchy,
+// docs/bvh.md).
 // Loads and stores go through 64-bit words where two 32-bit fields sit side by side: llvmpipe executes
 // every component of a global access as its own loop over the lanes, so this halves those loops.
-// Contract: reads keys[n] (sorted), the geometry texels, for 63-bit codes primIds, header.rootSplit (lbvh_root.comp); visitWords[n - 1]
-// zeroed by the caller (scratch); writes every child slot of nodes[n - 1], for 30-bit codes primIds[n] (from the keys), parents[1 .. n - 2] (bvh_node.h ids; the
-// root's is lbvh_root's), header.treeHeight, and with spec constant 4 keep[n - 1]
-// and ranges[n - 1] for bvh/collapse. Runs only for n >= 2.
+// Contract: reads keys[n] (sorted), the geometry texels, for 63-bit codes primIds, header.rootSplit
+// (lbvh_root.comp); visitWords[n - 1] zeroed by the caller (scratch); writes every child slot of
+// nodes[n - 1], for 30-bit codes primIds[n] (from the keys), parents[1 .. n - 2] (bvh_node.h ids; the
+// root's is lbvh_root's), header.treeHeight, and with spec constant 4 keep[n - 1] and ranges[n - 1] for
+// bvh/collapse. Runs only for n >= 2.
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_shuffle : require
 #extension GL_EXT_shader_atomic_int64 : require
