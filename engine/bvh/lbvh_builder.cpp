@@ -127,7 +127,8 @@ void LbvhBuilder::reserve(uint32_t triangleCount) {
     }
     // karras: 64-bit visit words (lbvh_bottom_up.comp); split list: 32-bit visit counts (lbvh_boxes.comp).
     if (!m.ploc) m.visitCounts = Buffer(ctx, inner * (karras ? 8 : 4), local, "bvh/visit-counts");
-    m.nodes = Buffer(ctx, inner * sizeof(gpu::BvhNode), local, "bvh/nodes");
+    // Texel usage: traversal views these nodes in place (engine/trace/trace_geometry.h).
+    m.nodes = Buffer(ctx, inner * sizeof(gpu::BvhNode), local, "bvh/nodes", VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT);
     m.parents = Buffer(ctx, inner * 4, local, "bvh/parents");
     if (options_.maxLeafSize > 1) {
         m.treeNodes = Buffer(ctx, inner * sizeof(gpu::BvhNode), local, "bvh/collapse/tree-nodes");
@@ -303,6 +304,7 @@ Bvh LbvhBuilder::bvh() const {
     Bvh b;
     if (!m.reserved) return b;
     b.nodes = m.nodes.address();
+    b.nodeBuffer = &m.nodes;
     b.nodeCountAddress = m.header.address() + offsetof(gpu::BvhBuildHeader, nodeCount);
     b.primIndices = m.primIds.address();
     b.parents = m.parents.address();

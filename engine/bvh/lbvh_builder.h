@@ -28,6 +28,7 @@ struct GpuSceneGeometry;
 // The built BVH as traversal shaders read it (valid after the submit that recorded the build).
 struct Bvh {
     VkDeviceAddress nodes = 0;        // nodeCount gpu::BvhNode (bvh_node.h); node kBvhRootIndex is the root
+    const Buffer* nodeBuffer = nullptr;  // the builder's buffer that `nodes` starts, texel-viewable
     VkDeviceAddress primIndices = 0;  // triangleCount uint: the triangle id of each leaf slot
     VkDeviceAddress parents = 0;  // nodeCount uint: parent | kBvhParentRightBit, kBvhInvalidIndex at the root
     uint32_t nodeCount = 0;       // max(triangleCount - 1, 1): the node slots (all used when maxLeafSize = 1)

@@ -1,6 +1,6 @@
 #pragma once
-// Puts the triangles in leaf order for traversal and copies GPU-built nodes into a texel-viewable
-// buffer: shaders/trace/trace_gather.comp.
+// Puts the triangles in leaf order for traversal: shaders/trace/trace_gather.comp. GPU-built nodes are
+// not copied: traversal views the builder's node buffer (engine/trace/trace_geometry.h).
 #include "engine/vk/pipeline.h"
 #include "shaders/shared/trace.h"
 

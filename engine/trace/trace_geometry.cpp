@@ -129,7 +129,7 @@ TraceGeometry::TraceGeometry(const Context& ctx, std::span<const glm::vec3> posi
     CommandRecorder rec(ctx);
     gather.record(rec, push);
     rec.submitAndWait();
-    createViews(ctx);
+    createViews(ctx, nodes_);
 }
 
 TraceGpuBvh traceGpuBvh(const Bvh& bvh, const GpuSceneGeometry& geometry) {
@@ -137,7 +137,7 @@ TraceGpuBvh traceGpuBvh(const Bvh& bvh, const GpuSceneGeometry& geometry) {
     out.positions = geometry.positions.address();
     out.triangles = geometry.triangles.address();
     out.triangleCount = bvh.triangleCount;
-    out.nodes = bvh.nodes;
+    out.nodes = bvh.nodeBuffer;
     out.nodeCount = bvh.nodeCount;
     out.primIndices = bvh.primIndices;
     out.depthBound = bvh.maxDepth;
@@ -153,20 +153,24 @@ TraceGeometry::TraceGeometry(const Context& ctx, CommandRecorder& rec, const Tra
         (bvh.triangleCount > 0 && (!bvh.positions || !bvh.triangles || !bvh.primIndices)))
         throw std::invalid_argument(
             "trace geometry: a GPU BVH needs nodes, and positions, triangles and primIndices");
-    nodes_ = Buffer(ctx, uint64_t{bvh.nodeCount} * sizeof(gpu::BvhNode), MemoryUsage::DeviceLocal,
-                    "trace/nodes", kTexelUsage);
+    if (bvh.nodes->sizeBytes() < uint64_t{bvh.nodeCount} * sizeof(gpu::BvhNode))
+        throw std::invalid_argument("trace geometry: node buffer '" + bvh.nodes->name() + "' holds " +
+                                    std::to_string(bvh.nodes->sizeBytes()) + " bytes, not " +
+                                    std::to_string(bvh.nodeCount) + " nodes");
+    if (!(bvh.nodes->usage() & kTexelUsage))
+        throw std::invalid_argument("trace geometry: node buffer '" + bvh.nodes->name() +
+                                    "' was not created for texel views");
     triangles_ = Buffer(ctx, uint64_t{triangleCount_} * gpu::kTraceTexelsPerTriangle * 16,
                         MemoryUsage::DeviceLocal, "trace/triangles", kTexelUsage);
-    gpu::TraceGatherPush push{bvh.positions,     bvh.triangles,        bvh.primIndices,
-                              bvh.triangleFlags, triangles_.address(), bvh.nodes,
-                              nodes_.address(),  triangleCount_,       nodeCount_};
+    gpu::TraceGatherPush push{bvh.positions, bvh.triangles, bvh.primIndices, bvh.triangleFlags,
+                              triangles_.address(), triangleCount_, 0};
     gather.record(rec, push);
     rec.barrier();
-    createViews(ctx);
+    createViews(ctx, *bvh.nodes);
 }
 
-void TraceGeometry::createViews(const Context& ctx) {
-    nodeView_ = TexelBufferView(ctx, nodes_, VK_FORMAT_R32G32B32A32_SFLOAT, 16, "trace/nodes-view");
+void TraceGeometry::createViews(const Context& ctx, const Buffer& nodes) {
+    nodeView_ = TexelBufferView(ctx, nodes, VK_FORMAT_R32G32B32A32_SFLOAT, 16, "trace/nodes-view");
     triangleView_ =
         TexelBufferView(ctx, triangles_, VK_FORMAT_R32G32B32A32_SFLOAT, 16, "trace/triangles-view");
     set_ = BindingSet(ctx, traceGeometryBindings(), "trace/geometry");

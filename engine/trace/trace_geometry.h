@@ -31,7 +31,10 @@ struct TraceGpuBvh {
     VkDeviceAddress positions = 0;  // vec4 per vertex
     VkDeviceAddress triangles = 0;  // 3 uint per triangle
     uint32_t triangleCount = 0;
-    VkDeviceAddress nodes = 0;  // nodeCount gpu::BvhNode, copied into this geometry's texel buffer
+    // nodeCount gpu::BvhNode from its start, created with VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT.
+    // Borrowed, not copied: the trace geometry views it in place, so it must outlive the geometry and keep
+    // this tree (an LbvhBuilder's record() overwrites it).
+    const Buffer* nodes = nullptr;
     uint32_t nodeCount = 0;
     VkDeviceAddress primIndices = 0;    // triangleCount uint
     uint32_t depthBound = 0;            // >= the inner nodes on any root-to-leaf path
@@ -48,8 +51,8 @@ public:
     TraceGeometry(const Context& ctx, std::span<const glm::vec3> positions,
                   std::span<const glm::uvec3> triangles, const TraceHostBvh& bvh,
                   std::span<const uint32_t> triangleFlags = {});
-    // Records the node copy and the gather into `rec`; usable once the caller has submitted it (`gather`
-    // must live until then). The stack need is taken as depthBound - 1.
+    // Records the gather into `rec` and views bvh.nodes in place; usable once the caller has submitted it
+    // (`gather` must live until then). The stack need is taken as depthBound - 1.
     TraceGeometry(const Context& ctx, CommandRecorder& rec, const TraceGatherPass& gather,
                   const TraceGpuBvh& bvh);
     TraceGeometry(TraceGeometry&&) noexcept = default;
@@ -59,12 +62,13 @@ public:
     uint32_t triangleCount() const { return triangleCount_; }
     uint32_t nodeCount() const { return nodeCount_; }
     uint32_t stackEntries() const { return stackEntries_; }
+    // Device memory this geometry owns (a GPU tree's nodes stay the builder's).
     uint64_t sizeBytes() const { return nodes_.sizeBytes() + triangles_.sizeBytes(); }
 
 private:
-    void createViews(const Context& ctx);
+    void createViews(const Context& ctx, const Buffer& nodes);
 
-    Buffer nodes_;
+    Buffer nodes_;  // a host tree's nodes; empty for a GPU tree, whose nodes are viewed where they are
     Buffer triangles_;
     TexelBufferView nodeView_;
     TexelBufferView triangleView_;

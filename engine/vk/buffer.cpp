@@ -33,6 +33,7 @@ Buffer::Buffer(const Context& ctx, VkDeviceSize sizeBytes, MemoryUsage usage, co
                        VK_BUFFER_USAGE_TRANSFER_DST_BIT | VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT |
                        VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT | extraUsage;
     bufferInfo.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
+    usage_ = bufferInfo.usage;
     VkDevice device = ctx.device();
     try {
         RT_VK_CHECK(vkCreateBuffer(device, &bufferInfo, nullptr, &buffer_));
@@ -93,6 +94,7 @@ Buffer& Buffer::operator=(Buffer&& other) noexcept {
         size_ = std::exchange(other.size_, 0);
         address_ = std::exchange(other.address_, 0);
         mapped_ = std::exchange(other.mapped_, nullptr);
+        usage_ = std::exchange(other.usage_, 0);
         name_ = std::move(other.name_);
     }
     return *this;

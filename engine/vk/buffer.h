@@ -32,6 +32,7 @@ public:
     VkDeviceSize sizeBytes() const { return size_; }
     VkDeviceAddress address() const { return address_; }
     const std::string& name() const { return name_; }
+    VkBufferUsageFlags usage() const { return usage_; }  // everything it was created for
     bool valid() const { return buffer_ != VK_NULL_HANDLE; }
     // Non-null when the memory is host-visible and coherent (always for Upload/Readback; for DeviceLocal on
     // unified-memory devices such as lavapipe).
@@ -65,6 +66,7 @@ private:
     VkDeviceSize size_ = 0;
     VkDeviceAddress address_ = 0;
     void* mapped_ = nullptr;
+    VkBufferUsageFlags usage_ = 0;
     std::string name_;
 };
 

@@ -76,18 +76,15 @@ struct TraceGroupStats {
     uint leafActiveLanes;
 };
 
-// trace_gather.comp: thread i lays out triangle slot i (i < slotCount) and copies node i (i < nodeCount,
-// only when nodesIn != 0) into the texel-buffer-capable node buffer.
+// trace_gather.comp: thread i lays out triangle slot i (i < slotCount).
 struct TraceGatherPush {
     RtDeviceAddress positions;    // vec4 per vertex (xyz used)
     RtDeviceAddress triangles;    // uvec4 per triangle (xyz = vertex indices)
     RtDeviceAddress primIndices;  // uint per slot: the triangle in that leaf-order slot
     RtDeviceAddress flags;        // 0, or a uint of kTraceTriangle* bits per scene triangle
     RtDeviceAddress texels;       // out: 3 vec4 per slot, the triangle texel layout above
-    RtDeviceAddress nodesIn;      // 0, or nodeCount BvhNode to copy
-    RtDeviceAddress nodesOut;     // out: nodeCount BvhNode
     uint slotCount;
-    uint nodeCount;
+    uint pad0;
 };
 
 RT_GPU_END
@@ -96,7 +93,7 @@ RT_GPU_END
 static_assert(sizeof(rt::gpu::TracePush) == 64);
 static_assert(sizeof(rt::gpu::TraceRayStats) == 16);
 static_assert(sizeof(rt::gpu::TraceGroupStats) == 16);
-static_assert(sizeof(rt::gpu::TraceGatherPush) == 64);
+static_assert(sizeof(rt::gpu::TraceGatherPush) == 48);
 #else
 layout(buffer_reference, scalar, buffer_reference_align = 16) buffer TraceRayStatsArray { TraceRayStats v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 16) buffer TraceGroupStatsArray { TraceGroupStats v[]; };

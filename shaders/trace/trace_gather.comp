@@ -1,9 +1,8 @@
 #version 460
 // Lays the triangles out in leaf order for traversal (shared/trace.h): for each slot s < slotCount,
 // texels[3s .. 3s+2] = the three vertices of triangle primIndices[s], with its id in texel 0's w and its
-// flags (or 0) in texel 1's w. With nodesIn set, also copies the BVH nodes into the buffer traversal
-// views as texels (the builder's own buffer is not created for texel views). Runs after every BVH build,
-// so a GPU-built tree never goes to the host.
+// flags (or 0) in texel 1's w. Runs after every BVH build, so a GPU-built tree never goes to the host;
+// traversal views that tree's nodes in the builder's own buffer.
 #extension GL_GOOGLE_include_directive : require
 #include "shared/trace.h"
 #include "lib/common.glsl"
@@ -11,8 +10,7 @@
 layout(push_constant, scalar) uniform Push { TraceGatherPush pc; };
 
 // Everything moves as 64-bit words: llvmpipe runs each component of a buffer access as its own loop over
-// the lanes, so a vec4 costs two such loops instead of four (a triangle slot 16 loops instead of 27, a
-// node copy 16 instead of 32).
+// the lanes, so a vec4 costs two such loops instead of four (a triangle slot 16 loops instead of 27).
 uvec4 loadWords(Uint64Array a, uint i) {
     return uvec4(unpackUint2x32(a.v[2u * i]), unpackUint2x32(a.v[2u * i + 1u]));
 }
@@ -32,10 +30,5 @@ void main() {
         storeWords(texels, 3u * i + 0u, uvec4(loadWords(positions, corner.x).xyz, tri));
         storeWords(texels, 3u * i + 1u, uvec4(loadWords(positions, corner.y).xyz, flags));
         storeWords(texels, 3u * i + 2u, uvec4(loadWords(positions, corner.z).xyz, 0u));
-    }
-    if (pc.nodesIn != 0 && i < pc.nodeCount) {
-        Uint64Array src = Uint64Array(pc.nodesIn);
-        Uint64Array dst = Uint64Array(pc.nodesOut);
-        for (uint k = 0u; k < 8u; ++k) dst.v[8u * i + k] = src.v[8u * i + k];
     }
 }

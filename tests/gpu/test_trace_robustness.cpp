@@ -107,19 +107,20 @@ TEST_F(TraceRobustnessTest, DeepTreeGetsAStackSizedFromItsDepth) {
 }
 
 TEST_F(TraceRobustnessTest, AWrongDepthBoundIsCountedNotCorrupting) {
-    // The same deep tree through the GPU-BVH path (node copy and gather on the GPU), claiming depth 10.
+    // The same deep tree through the GPU-BVH path (nodes viewed in place, gather on the GPU), claiming depth 10.
     TestMesh mesh;
     test::TestBvh bvh;
     test::makeDeepStack(300, mesh, bvh);
     GpuSceneGeometry scene = GpuSceneGeometry::upload(ctx(), mesh.positions, mesh.triangles);
-    Buffer nodes(ctx(), bvh.nodes.size() * sizeof(gpu::BvhNode), MemoryUsage::DeviceLocal, "test/deep-nodes");
+    Buffer nodes(ctx(), bvh.nodes.size() * sizeof(gpu::BvhNode), MemoryUsage::DeviceLocal, "test/deep-nodes",
+                 VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT);
     nodes.upload(bvh.nodes);
     Buffer prims(ctx(), bvh.primIndices.size() * 4, MemoryUsage::DeviceLocal, "test/deep-prims");
     prims.upload(bvh.primIndices);
     TraceGpuBvh gpuBvh{scene.positions.address(),
                        scene.triangles.address(),
                        scene.triangleCount,
-                       nodes.address(),
+                       &nodes,
                        static_cast<uint32_t>(bvh.nodes.size()),
                        prims.address(),
                        /* depthBound = */ 10};
@@ -144,6 +145,27 @@ TEST_F(TraceRobustnessTest, AWrongDepthBoundIsCountedNotCorrupting) {
     EXPECT_EQ(packetFine.truncated, 0u);
     EXPECT_EQ(test::describeHitMismatches(packetFine.hits, test::bruteForceClosestAll(mesh, up), up), "");
     EXPECT_EQ(test::traceClosestOnGpu(ctx(), geometry, down, packet).truncated, down.size());
+}
+
+TEST_F(TraceRobustnessTest, AGpuTreeIsViewedInPlaceOnlyFromATexelBuffer) {
+    // GPU-built nodes are not copied: their buffer must allow texel views, and hold the nodes claimed.
+    TestMesh mesh = test::makeRandomTriangles(64, 0.1f, 3);
+    test::TestBvh bvh = test::buildMedianBvh(mesh, 1);
+    GpuSceneGeometry scene = GpuSceneGeometry::upload(ctx(), mesh.positions, mesh.triangles);
+    Buffer prims(ctx(), bvh.primIndices.size() * 4, MemoryUsage::DeviceLocal, "test/view-prims");
+    prims.upload(bvh.primIndices);
+    const uint64_t nodeBytes = bvh.nodes.size() * sizeof(gpu::BvhNode);
+    Buffer plain(ctx(), nodeBytes, MemoryUsage::DeviceLocal, "test/plain-nodes");
+    Buffer small(ctx(), nodeBytes - sizeof(gpu::BvhNode), MemoryUsage::DeviceLocal, "test/small-nodes",
+                 VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT);
+    TraceGatherPass gather(ctx());
+    CommandRecorder rec(ctx());
+    for (const Buffer* nodes : {&plain, &small}) {
+        TraceGpuBvh gpuBvh{scene.positions.address(), scene.triangles.address(), scene.triangleCount, nodes,
+                           static_cast<uint32_t>(bvh.nodes.size()), prims.address(), 64};
+        EXPECT_THROW(TraceGeometry(ctx(), rec, gather, gpuBvh), std::invalid_argument) << nodes->name();
+    }
+    rec.submitAndWait();
 }
 
 TEST_F(TraceRobustnessTest, LoopLimiterEndingATraversalIsCounted) {
