@@ -119,23 +119,20 @@ TraceGeometry::TraceGeometry(const Context& ctx, std::span<const glm::vec3> posi
     triangles_ = Buffer(ctx, uint64_t{triangleCount_} * gpu::kTraceTexelsPerTriangle * 16,
                         MemoryUsage::DeviceLocal, "trace/triangles", kTexelUsage);
     gpu::TraceGatherPush push{};
-    push.positions = scene.positions.address();
-    push.triangles = scene.triangles.address();
     push.primIndices = primBuffer.address();
     push.flags = flagBuffer.valid() ? flagBuffer.address() : 0;
     push.texels = triangles_.address();
     push.slotCount = triangleCount_;
     TraceGatherPass gather(ctx);
     CommandRecorder rec(ctx);
-    gather.record(rec, push);
+    gather.record(rec, push, scene.texels.set());
     rec.submitAndWait();
     createViews(ctx, nodes_);
 }
 
 TraceGpuBvh traceGpuBvh(const Bvh& bvh, const GpuSceneGeometry& geometry) {
     TraceGpuBvh out;
-    out.positions = geometry.positions.address();
-    out.triangles = geometry.triangles.address();
+    out.geometry = geometry.texels.set();
     out.triangleCount = bvh.triangleCount;
     out.nodes = bvh.nodeBuffer;
     out.nodeCount = bvh.nodeCount;
@@ -150,9 +147,9 @@ TraceGeometry::TraceGeometry(const Context& ctx, CommandRecorder& rec, const Tra
       triangleCount_(bvh.triangleCount),
       nodeCount_(bvh.nodeCount) {
     if (!bvh.nodes || bvh.nodeCount == 0 ||
-        (bvh.triangleCount > 0 && (!bvh.positions || !bvh.triangles || !bvh.primIndices)))
+        (bvh.triangleCount > 0 && (bvh.geometry == VK_NULL_HANDLE || !bvh.primIndices)))
         throw std::invalid_argument(
-            "trace geometry: a GPU BVH needs nodes, and positions, triangles and primIndices");
+            "trace geometry: a GPU BVH needs nodes, and the scene's geometry texels and primIndices");
     if (bvh.nodes->sizeBytes() < uint64_t{bvh.nodeCount} * sizeof(gpu::BvhNode))
         throw std::invalid_argument("trace geometry: node buffer '" + bvh.nodes->name() + "' holds " +
                                     std::to_string(bvh.nodes->sizeBytes()) + " bytes, not " +
@@ -162,9 +159,8 @@ TraceGeometry::TraceGeometry(const Context& ctx, CommandRecorder& rec, const Tra
                                     "' was not created for texel views");
     triangles_ = Buffer(ctx, uint64_t{triangleCount_} * gpu::kTraceTexelsPerTriangle * 16,
                         MemoryUsage::DeviceLocal, "trace/triangles", kTexelUsage);
-    gpu::TraceGatherPush push{bvh.positions, bvh.triangles, bvh.primIndices, bvh.triangleFlags,
-                              triangles_.address(), triangleCount_, 0};
-    gather.record(rec, push);
+    gpu::TraceGatherPush push{bvh.primIndices, bvh.triangleFlags, triangles_.address(), triangleCount_, 0};
+    gather.record(rec, push, bvh.geometry);
     rec.barrier();
     createViews(ctx, *bvh.nodes);
 }

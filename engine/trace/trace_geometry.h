@@ -28,8 +28,7 @@ struct TraceHostBvh {
 
 // A BVH on the GPU (LbvhBuilder's Bvh with the GpuSceneGeometry it was built from: traceGpuBvh()).
 struct TraceGpuBvh {
-    VkDeviceAddress positions = 0;  // vec4 per vertex
-    VkDeviceAddress triangles = 0;  // 3 uint per triangle
+    VkDescriptorSet geometry = VK_NULL_HANDLE;  // the scene's GpuSceneGeometry::texels set
     uint32_t triangleCount = 0;
     // nodeCount gpu::BvhNode from its start, created with VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT.
     // Borrowed, not copied: the trace geometry views it in place, so it must outlive the geometry and keep

@@ -77,9 +77,8 @@ struct TraceGroupStats {
 };
 
 // trace_gather.comp: thread i lays out triangle slot i (i < slotCount).
+// The vertices and triangles come from a GpuSceneGeometry's texels (descriptor set 0).
 struct TraceGatherPush {
-    RtDeviceAddress positions;    // vec4 per vertex (xyz used)
-    RtDeviceAddress triangles;    // uvec4 per triangle (xyz = vertex indices)
     RtDeviceAddress primIndices;  // uint per slot: the triangle in that leaf-order slot
     RtDeviceAddress flags;        // 0, or a uint of kTraceTriangle* bits per scene triangle
     RtDeviceAddress texels;       // out: 3 vec4 per slot, the triangle texel layout above
@@ -93,7 +92,7 @@ RT_GPU_END
 static_assert(sizeof(rt::gpu::TracePush) == 64);
 static_assert(sizeof(rt::gpu::TraceRayStats) == 16);
 static_assert(sizeof(rt::gpu::TraceGroupStats) == 16);
-static_assert(sizeof(rt::gpu::TraceGatherPush) == 48);
+static_assert(sizeof(rt::gpu::TraceGatherPush) == 32);
 #else
 layout(buffer_reference, scalar, buffer_reference_align = 16) buffer TraceRayStatsArray { TraceRayStats v[]; };
 layout(buffer_reference, scalar, buffer_reference_align = 16) buffer TraceGroupStatsArray { TraceGroupStats v[]; };

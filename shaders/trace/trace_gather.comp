@@ -6,14 +6,14 @@
 #extension GL_GOOGLE_include_directive : require
 #include "shared/trace.h"
 #include "lib/common.glsl"
+#include "lib/geometry_texels.glsl"
 
 layout(push_constant, scalar) uniform Push { TraceGatherPush pc; };
 
-// Everything moves as 64-bit words: llvmpipe runs each component of a buffer access as its own loop over
-// the lanes, so a vec4 costs two such loops instead of four (a triangle slot 16 loops instead of 27).
-uvec4 loadWords(Uint64Array a, uint i) {
-    return uvec4(unpackUint2x32(a.v[2u * i]), unpackUint2x32(a.v[2u * i + 1u]));
-}
+// The triangle and its vertices come through the geometry texels (lib/geometry_texels.glsl): four texel
+// fetches, which llvmpipe gathers for all lanes at once, where buffer loads through the vertex indices were
+// a loop over the lanes per component. The slot is stored as 64-bit words, two lane loops per texel
+// instead of four.
 void storeWords(Uint64Array a, uint i, uvec4 value) {
     a.v[2u * i] = packUint2x32(value.xy);
     a.v[2u * i + 1u] = packUint2x32(value.zw);
@@ -21,14 +21,13 @@ void storeWords(Uint64Array a, uint i, uvec4 value) {
 
 void main() {
     uint i = linearInvocationIndex();
-    if (i < pc.slotCount) {
-        uint tri = UintArray(pc.primIndices).v[i];
-        uvec4 corner = loadWords(Uint64Array(pc.triangles), tri);
-        Uint64Array positions = Uint64Array(pc.positions);
-        uint flags = pc.flags != 0 ? UintArray(pc.flags).v[tri] : 0u;
-        Uint64Array texels = Uint64Array(pc.texels);
-        storeWords(texels, 3u * i + 0u, uvec4(loadWords(positions, corner.x).xyz, tri));
-        storeWords(texels, 3u * i + 1u, uvec4(loadWords(positions, corner.y).xyz, flags));
-        storeWords(texels, 3u * i + 2u, uvec4(loadWords(positions, corner.z).xyz, 0u));
-    }
+    if (i >= pc.slotCount) return;
+    uint tri = UintArray(pc.primIndices).v[i];
+    vec3 a, b, c;
+    geometryTriangleVertices(tri, a, b, c);
+    uint flags = pc.flags != 0 ? UintArray(pc.flags).v[tri] : 0u;
+    Uint64Array texels = Uint64Array(pc.texels);
+    storeWords(texels, 3u * i + 0u, uvec4(floatBitsToUint(a), tri));
+    storeWords(texels, 3u * i + 1u, uvec4(floatBitsToUint(b), flags));
+    storeWords(texels, 3u * i + 2u, uvec4(floatBitsToUint(c), 0u));
 }

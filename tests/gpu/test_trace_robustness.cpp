@@ -117,8 +117,7 @@ TEST_F(TraceRobustnessTest, AWrongDepthBoundIsCountedNotCorrupting) {
     nodes.upload(bvh.nodes);
     Buffer prims(ctx(), bvh.primIndices.size() * 4, MemoryUsage::DeviceLocal, "test/deep-prims");
     prims.upload(bvh.primIndices);
-    TraceGpuBvh gpuBvh{scene.positions.address(),
-                       scene.triangles.address(),
+    TraceGpuBvh gpuBvh{scene.texels.set(),
                        scene.triangleCount,
                        &nodes,
                        static_cast<uint32_t>(bvh.nodes.size()),
@@ -161,7 +160,7 @@ TEST_F(TraceRobustnessTest, AGpuTreeIsViewedInPlaceOnlyFromATexelBuffer) {
     TraceGatherPass gather(ctx());
     CommandRecorder rec(ctx());
     for (const Buffer* nodes : {&plain, &small}) {
-        TraceGpuBvh gpuBvh{scene.positions.address(), scene.triangles.address(), scene.triangleCount, nodes,
+        TraceGpuBvh gpuBvh{scene.texels.set(), scene.triangleCount, nodes,
                            static_cast<uint32_t>(bvh.nodes.size()), prims.address(), 64};
         EXPECT_THROW(TraceGeometry(ctx(), rec, gather, gpuBvh), std::invalid_argument) << nodes->name();
     }
