@@ -36,7 +36,8 @@ struct LbvhBuilder::Impl {
             ploc.emplace(c, o.mortonBits);
         } else {
             root.emplace(c, o.mortonBits);
-            bottomUp.emplace(c, o.mortonBits, /* collapse = */ o.maxLeafSize > 1);
+            bottomUp.emplace(c, o.mortonBits, /* collapse = */ o.maxLeafSize > 1,
+                             /* slotsThroughBinding = */ true);
         }
         if (o.maxLeafSize > 1) {
             scan.emplace(c);
@@ -69,6 +70,7 @@ struct LbvhBuilder::Impl {
     Buffer nodes, parents;
     // --max-leaf-size > 1: the full tree that bvh/collapse reduces into nodes/parents.
     Buffer treeNodes, treeParents, ranges, keep, newIds, scanScratch;
+    BindingSet slotSet;  // karras: the tree's node array as lbvh_bottom_up's storage-buffer binding
 
     std::vector<Buffer*> all() {
         return {&header,      &keys,        &primIds,     &keysAlt, &primIdsAlt, &sortScratch,
@@ -77,7 +79,8 @@ struct LbvhBuilder::Impl {
     }
 };
 
-LbvhBuilder::LbvhBuilder(const Context& ctx, const BuildOptions& options) : options_(options) {
+LbvhBuilder::LbvhBuilder(const Context& ctx, const BuildOptions& options, const LbvhBuilderTuning& tuning)
+    : options_(options), tuning_(tuning) {
     validate(options_);
     impl_ = std::make_unique<Impl>(ctx, options_);
 }
@@ -142,6 +145,14 @@ void LbvhBuilder::reserve(uint32_t triangleCount) {
     }
     if (m.splitList) m.splitList->reserve(static_cast<uint32_t>(n), m.sort);
     if (m.ploc) m.ploc->reserve(static_cast<uint32_t>(n));
+    if (m.bottomUp) {
+        const Buffer& tree = options_.maxLeafSize > 1 ? m.treeNodes : m.nodes;
+        const bool throughBinding =
+            !tuning_.nodesByAddress && LbvhBottomUpPass::fitsOneBinding(ctx, tree.sizeBytes());
+        if (throughBinding != m.bottomUp->slotsThroughBinding())
+            m.bottomUp.emplace(ctx, options_.mortonBits, options_.maxLeafSize > 1, throughBinding);
+        m.slotSet = m.bottomUp->makeSlotSet(ctx, tree);
+    }
     m.capacity = static_cast<uint32_t>(n);
     m.reserved = true;
 }
@@ -243,9 +254,9 @@ void LbvhBuilder::recordTree(CommandRecorder& rec, VkDescriptorSet texels, uint3
                     rec,
                     gpu::BvhBottomUpPush{m.keys.address(), m.primIds.address(), treeNodes.address(),
                                          treeParents.address(), m.visitCounts.address(), m.header.address(),
-                                         collapse ? m.ranges.address() : 0, collapse ? m.keep.address() : 0, n,
-                                         options_.maxLeafSize},
-                    texels);
+                                         collapse ? m.ranges.address() : 0, collapse ? m.keep.address() : 0,
+                                         n, options_.maxLeafSize},
+                    texels, m.slotSet.set());
                 rec.barrier();
             }
         }

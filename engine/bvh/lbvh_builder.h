@@ -40,9 +40,17 @@ struct Bvh {
     uint32_t maxDepth = 0;
 };
 
+// Choices the build makes for itself from the device and the size; tests force them so that every path
+// runs on any device.
+struct LbvhBuilderTuning {
+    // karras: lbvh_bottom_up reaches the node array by device address even where it fits one storage-buffer
+    // binding (the path taken for node arrays above maxStorageBufferRange).
+    bool nodesByAddress = false;
+};
+
 class LbvhBuilder {
 public:
-    LbvhBuilder(const Context& ctx, const BuildOptions& options);
+    LbvhBuilder(const Context& ctx, const BuildOptions& options, const LbvhBuilderTuning& tuning = {});
     ~LbvhBuilder();
     LbvhBuilder(const LbvhBuilder&) = delete;
     LbvhBuilder& operator=(const LbvhBuilder&) = delete;
@@ -83,6 +91,7 @@ private:
 
     struct Impl;
     BuildOptions options_;
+    LbvhBuilderTuning tuning_;
     std::unique_ptr<Impl> impl_;
 };
 

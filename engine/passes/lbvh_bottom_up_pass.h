@@ -15,14 +15,25 @@ class Context;
 class LbvhBottomUpPass {
 public:
     // collapse: also write keep[] and ranges[] for bvh/collapse (--max-leaf-size > 1).
-    LbvhBottomUpPass(const Context& ctx, uint32_t mortonBits, bool collapse);
+    // slotsThroughBinding: write and read the child slots through a storage-buffer binding of the whole
+    // node array (one 32-byte access per slot; see the shader) instead of its device address.
+    LbvhBottomUpPass(const Context& ctx, uint32_t mortonBits, bool collapse, bool slotsThroughBinding);
+    // Whether a node array of this size fits one storage-buffer binding.
+    static bool fitsOneBinding(const Context& ctx, VkDeviceSize nodeBytes);
+    bool slotsThroughBinding() const { return slotsThroughBinding_; }
+    // The set for record(): a storage-buffer binding of `nodes`, the array push.nodes points at (only its
+    // first maxStorageBufferRange bytes when it is larger, and then unused).
+    BindingSet makeSlotSet(const Context& ctx, const Buffer& nodes) const;
     // Binds, pushes and dispatches one thread per leaf (n >= 2); the caller owns the buffers, the barriers
     // and the timing scope.
     // `geometry` is a GpuSceneGeometry::texels set (engine/bvh/gpu_scene_geometry.h).
-    void record(CommandRecorder& rec, const gpu::BvhBottomUpPush& push, VkDescriptorSet geometry) const;
+    void record(CommandRecorder& rec, const gpu::BvhBottomUpPush& push, VkDescriptorSet geometry,
+                VkDescriptorSet slots) const;
 
 private:
     BindingSet geometryLayout_;  // only its layout: any GpuSceneGeometry::texels set matches it
+    BindingSet slotLayout_;      // likewise, for makeSlotSet's sets
+    bool slotsThroughBinding_;
     ComputePipeline pipeline_;
 };
 

@@ -12,8 +12,15 @@
 namespace rt {
 namespace {
 VkDescriptorType descriptorType(BindingKind kind) {
-    return kind == BindingKind::UniformTexelBuffer ? VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER
-                                                   : VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+    switch (kind) {
+        case BindingKind::UniformTexelBuffer:
+            return VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
+        case BindingKind::StorageBuffer:
+            return VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+        case BindingKind::CombinedImageSampler:
+            break;
+    }
+    return VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
 }
 }  // namespace
 
@@ -123,6 +130,20 @@ void BindingSet::writeImage(uint32_t binding, VkImageView view, VkSampler sample
     write.descriptorCount = 1;
     write.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
     write.pImageInfo = &image;
+    vkUpdateDescriptorSets(ctx_->device(), 1, &write, 0, nullptr);
+}
+
+void BindingSet::writeStorageBuffer(uint32_t binding, const Buffer& buffer, VkDeviceSize offset,
+                                    VkDeviceSize range) {
+    if (range > ctx_->info().maxStorageBufferRange)
+        throw std::logic_error("BindingSet::writeStorageBuffer: range above maxStorageBufferRange");
+    VkDescriptorBufferInfo info{buffer.handle(), offset, range};
+    VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+    write.dstSet = set_;
+    write.dstBinding = binding;
+    write.descriptorCount = 1;
+    write.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    write.pBufferInfo = &info;
     vkUpdateDescriptorSets(ctx_->device(), 1, &write, 0, nullptr);
 }
 

@@ -1,6 +1,8 @@
 #pragma once
 // Descriptor sets for what device addresses cannot express: texel buffers (texelFetch on a samplerBuffer,
-// measured 1.5-1.9x faster than storage-buffer loads for BVH nodes on lavapipe) and sampled images.
+// measured 1.5-1.9x faster than storage-buffer loads for BVH nodes on lavapipe), sampled images, and
+// storage buffers where a pass moves vectors (llvmpipe loops over the lanes once per component of a
+// buffer-reference access, but once per access of a descriptor-bound storage buffer).
 // A BindingSet owns its layout, pool and one set; passes add it to PipelineDesc::setLayouts and bind it
 // with CommandRecorder::bindSet.
 #include <vulkan/vulkan.h>
@@ -35,7 +37,7 @@ private:
     VkBufferView view_ = VK_NULL_HANDLE;
 };
 
-enum class BindingKind { UniformTexelBuffer, CombinedImageSampler };
+enum class BindingKind { UniformTexelBuffer, CombinedImageSampler, StorageBuffer };
 
 struct BindingDesc {
     uint32_t binding;
@@ -58,6 +60,8 @@ public:
 
     void writeTexelBuffer(uint32_t binding, const TexelBufferView& view, uint32_t arrayElement = 0);
     void writeImage(uint32_t binding, VkImageView view, VkSampler sampler, uint32_t arrayElement = 0);
+    // bytes [offset, offset + range) of `buffer`; range at most the device's maxStorageBufferRange.
+    void writeStorageBuffer(uint32_t binding, const Buffer& buffer, VkDeviceSize offset, VkDeviceSize range);
 
 private:
     void release();

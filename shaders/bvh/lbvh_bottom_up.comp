@@ -21,7 +21,8 @@
 // (lbvh_root.comp); visitWords[n - 1] zeroed by the caller (scratch); writes every child slot of
 // nodes[n - 1], for 30-bit codes primIds[n] (from the keys), parents[1 .. n - 2] (bvh_node.h ids; the
 // root's is lbvh_root's), header.treeHeight, and with spec constant 4 keep[n - 1] and ranges[n - 1] for
-// bvh/collapse. Runs only for n >= 2.
+// bvh/collapse. Runs only for n >= 2. Set 1 binding 0 is the node array pc.nodes points at (see
+// kSlotsThroughBinding).
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_shuffle : require
 #extension GL_EXT_shader_atomic_int64 : require
@@ -41,6 +42,13 @@ layout(push_constant, scalar) uniform Push { BvhBottomUpPush pc; };
 layout(constant_id = 3) const bool kDivergentBarriers = true;
 // Specialization constant 4: --max-leaf-size > 1, also write keep[] and ranges[] for bvh/collapse.
 layout(constant_id = 4) const bool kCollapse = false;
+// Specialization constant 5: the child slots go through the storage-buffer binding below, which covers the
+// whole node array, rather than through pc.nodes. llvmpipe makes every buffer-reference access one loop
+// over the lanes per component, but a descriptor-bound storage-buffer access one loop for all its
+// components: a slot's 32 bytes are one u64vec4 instead of four 64-bit words, and spheres-1M bvh/hierarchy
+// went from 46 to 37 ms (docs/bvh.md, "Round 3"). False when the node array is larger than the device's
+// maxStorageBufferRange (lavapipe: 128 MiB, about 2M triangles); the binding then covers a prefix, unused.
+layout(constant_id = 5) const bool kSlotsThroughBinding = true;
 
 // At most kMortonBits + 32 inner nodes on any root-to-leaf path (the common prefix of the augmented keys
 // grows by at least 1 per level); 128 bounds the loop without depending on it.
@@ -51,11 +59,20 @@ const uint kMaxSteps = 128u;
 layout(buffer_reference, std430, buffer_reference_align = 8) coherent buffer Words64 { uint64_t v[]; };
 layout(buffer_reference, std430, buffer_reference_align = 4) coherent buffer Words32 { uint v[]; };
 
+// The same nodes as child slots of 32 bytes: slot 2 node + side.
+layout(set = 1, binding = 0, std430) coherent buffer NodeSlots { u64vec4 slot[]; } nodeSlots;
+
 uint64_t pack2(float a, float b) { return packUint2x32(uvec2(floatBitsToUint(a), floatBitsToUint(b))); }
 uint64_t pack2(float a, uint b) { return packUint2x32(uvec2(floatBitsToUint(a), b)); }
 
 // A child slot's box, stored as (lo.xy, lo.z + index, hi.xy, hi.z + count) from 64-bit word w0.
 void loadBox(uint64_t base, uint w0, out vec3 lo, out vec3 hi) {
+    if (kSlotsThroughBinding) {
+        u64vec4 s = nodeSlots.slot[w0 >> 2];
+        lo = vec3(uintBitsToFloat(unpackUint2x32(s.x)), uintBitsToFloat(unpackUint2x32(s.y).x));
+        hi = vec3(uintBitsToFloat(unpackUint2x32(s.z)), uintBitsToFloat(unpackUint2x32(s.w).x));
+        return;
+    }
     Words64 w64 = Words64(base);
     Words32 w32 = Words32(base);
     uvec2 a = unpackUint2x32(w64.v[w0]);
@@ -68,11 +85,16 @@ int delta(uint64_t ci, uint64_t cj, uint i, uint j) { return mortonCommonPrefix(
 
 // Child slot (node, side) := (box, ref, count).
 void writeChildSlot(Words64 slots, uint node, bool left, vec3 lo, vec3 hi, uint ref, uint count) {
+    u64vec4 slot = u64vec4(pack2(lo.x, lo.y), pack2(lo.z, ref), pack2(hi.x, hi.y), pack2(hi.z, count));
+    if (kSlotsThroughBinding) {
+        nodeSlots.slot[2u * node + (left ? 0u : 1u)] = slot;
+        return;
+    }
     uint w = 8u * node + (left ? 0u : 4u);
-    slots.v[w] = pack2(lo.x, lo.y);
-    slots.v[w + 1u] = pack2(lo.z, ref);
-    slots.v[w + 2u] = pack2(hi.x, hi.y);
-    slots.v[w + 3u] = pack2(hi.z, count);
+    slots.v[w] = slot.x;
+    slots.v[w + 1u] = slot.y;
+    slots.v[w + 2u] = slot.z;
+    slots.v[w + 3u] = slot.w;
 }
 
 void main() {

@@ -10,6 +10,7 @@
 #include <memory>
 #include <numeric>
 #include <random>
+#include <tuple>
 
 #include "engine/bvh/cpu_lbvh.h"
 #include "engine/bvh/gpu_scene_geometry.h"
@@ -26,14 +27,16 @@ class BvhHierarchyTest : public test::GpuTest {
 protected:
     static void TearDownTestSuite() { builders().clear(); }
 
-    // One builder per (builder, width), reused across cases: the buffers grow as needed.
-    static std::map<std::pair<int, uint32_t>, std::unique_ptr<LbvhBuilder>>& builders() {
-        static std::map<std::pair<int, uint32_t>, std::unique_ptr<LbvhBuilder>> map;
+    // One builder per (builder, width, node access), reused across cases: the buffers grow as needed.
+    static std::map<std::tuple<int, uint32_t, bool>, std::unique_ptr<LbvhBuilder>>& builders() {
+        static std::map<std::tuple<int, uint32_t, bool>, std::unique_ptr<LbvhBuilder>> map;
         return map;
     }
-    LbvhBuilder& builder(BuilderKind kind, uint32_t bits) {
-        auto& slot = builders()[{static_cast<int>(kind), bits}];
-        if (!slot) slot = std::make_unique<LbvhBuilder>(ctx(), BuildOptions{kind, bits});
+    LbvhBuilder& builder(BuilderKind kind, uint32_t bits, bool nodesByAddress) {
+        auto& slot = builders()[{static_cast<int>(kind), bits, nodesByAddress}];
+        if (!slot)
+            slot = std::make_unique<LbvhBuilder>(ctx(), BuildOptions{kind, bits},
+                                                 LbvhBuilderTuning{nodesByAddress});
         return *slot;
     }
 
@@ -64,10 +67,14 @@ protected:
         GpuSceneGeometry geometry = GpuSceneGeometry::upload(ctx(), corners, triangles);
         BvhHost expected = buildRadixTreeCpu(sorted, boxes, bits);
         ASSERT_EQ(validateBvh(expected, boxes), "");
-        for (BuilderKind kind : {BuilderKind::Karras, BuilderKind::SplitList}) {
-            SCOPED_TRACE(toString(kind) + ", " + std::to_string(bits) + " bits, " + std::to_string(n) +
-                         " codes");
-            LbvhBuilder& b = builder(kind, bits);
+        // Karras twice: its child slots through a storage-buffer binding (wherever the nodes fit one) and
+        // through the node array's device address (the path for arrays above maxStorageBufferRange).
+        const std::pair<BuilderKind, bool> configs[] = {
+            {BuilderKind::Karras, false}, {BuilderKind::Karras, true}, {BuilderKind::SplitList, false}};
+        for (auto [kind, nodesByAddress] : configs) {
+            SCOPED_TRACE(toString(kind) + (nodesByAddress ? " (nodes by address)" : "") + ", " +
+                         std::to_string(bits) + " bits, " + std::to_string(n) + " codes");
+            LbvhBuilder& b = builder(kind, bits, nodesByAddress);
             b.reserve(n);
             if (bits == 30) {
                 // 30-bit keys carry their triangle id in the high word (LbvhBuilder::sortedKeys).
