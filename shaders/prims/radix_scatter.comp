@@ -3,9 +3,12 @@
 // its digit's running offset, which starts at histogram[digit * chunkCount + chunk] (the exclusive scan of
 // the digit counts, digit-major, done between the two kernels).
 // Stable ranking: a chunk is visited in rows of kSubgroupSize consecutive keys, so (row, lane) is input
-// order. Within a row, each lane counts the lanes below it with the same digit and learns whether it is
-// the last one; the last lane of each digit advances that digit's offset (in shared memory, private to
-// the subgroup) for the next row. Two ways to find equal digits, chosen by kMatchWithShuffles:
+// order. Within a row, each lane counts the lanes below it with the same digit and all lanes with it; every
+// lane then advances its digit's offset (in shared memory, private to the subgroup) past the row's keys of
+// that digit, so the lanes of one digit store the same value. (Until 2026-12-14 only the last lane of each
+// digit stored: on llvmpipe a shared store is a loop over the lanes that branches on each lane's mask, and
+// a data-dependent mask mispredicted there; spheres-1M bvh/sort/scatter 28.9 -> 23.8 ms, docs/prims.md.)
+// Two ways to find equal digits, chosen by kMatchWithShuffles:
 //  - ballots: one subgroupBallot per digit bit narrows the lanes with an equal digit (the "warp-level
 //    multisplit" of Ashkiani et al., "GPU Multisplit", PPoPP 2016, sec. 4); uvec4 ballots work up to 128
 //    lanes; cost 8 ballots per row whatever the subgroup size, the right choice on 32- and 64-wide GPUs.
@@ -33,8 +36,8 @@ const uint kSubgroups = kWorkgroupSize / kSubgroupSize;
 // sOffsets[s * kRadixBuckets + d]: where subgroup s writes its next key with digit d.
 shared uint sOffsets[kSubgroups * kRadixBuckets];
 
-// For this lane's digit among the valid lanes: how many lower lanes share it, and whether no higher lane does.
-void matchDigit(uint digit, bool valid, out uint rank, out bool isLast) {
+// For this lane's digit among the valid lanes: how many lower lanes share it, and how many lanes in all.
+void matchDigit(uint digit, bool valid, out uint rank, out uint count) {
     uint lane = gl_SubgroupInvocationID;
     if (kMatchWithShuffles != 0u) {
         uint mine = valid ? digit : 0xFFFFFFFFu;  // invalid lanes match nothing valid
@@ -46,7 +49,7 @@ void matchDigit(uint digit, bool valid, out uint rank, out bool isLast) {
             rank += (same && other < lane) ? 1u : 0u;
             above += (same && other > lane) ? 1u : 0u;
         }
-        isLast = above == 0u;
+        count = rank + 1u + above;
     } else {
         uvec4 peers = subgroupBallot(valid);
         [[unroll]] for (uint b = 0u; b < kRadixBits; ++b) {
@@ -55,7 +58,7 @@ void matchDigit(uint digit, bool valid, out uint rank, out bool isLast) {
             peers &= bit ? votes : ~votes;
         }
         rank = subgroupBallotExclusiveBitCount(peers);
-        isLast = rank + 1u == subgroupBallotBitCount(peers);
+        count = subgroupBallotBitCount(peers);
     }
 }
 
@@ -87,13 +90,13 @@ void main() {
         }
         uint digit = keyDigit(key);
         uint rank;
-        bool isLast;
-        matchDigit(digit, valid, rank, isLast);
+        uint count;
+        matchDigit(digit, valid, rank, count);
         uint pos = sOffsets[offsets + digit] + rank;
-        // Every lane has read its digit's offset before the last lane of each digit advances it, and the
-        // advance is visible to the next row.
+        // Every lane has read its digit's offset before any lane advances it, and the advance is visible to
+        // the next row.
         subgroupBarrier();
-        if (valid && isLast) sOffsets[offsets + digit] = pos + 1u;
+        if (valid) sOffsets[offsets + digit] = pos - rank + count;
         subgroupBarrier();
         if (valid) {
             storeKey(pc.keysOut, pos, key);
