@@ -7,7 +7,7 @@
 // lane then advances its digit's offset (in shared memory, private to the subgroup) past the row's keys of
 // that digit, so the lanes of one digit store the same value. (Until 2026-12-14 only the last lane of each
 // digit stored: on llvmpipe a shared store is a loop over the lanes that branches on each lane's mask, and
-// a data-dependent mask mispredicted there; spheres-1M bvh/sort/scatter about -10 %, docs/prims.md.)
+// a data-dependent mask mispredicted there; spheres-1M bvh/sort/scatter -7 %, docs/prims.md.)
 // Two ways to find equal digits, chosen by kMatchWithShuffles:
 //  - ballots: one subgroupBallot per digit bit narrows the lanes with an equal digit (the "warp-level
 //    multisplit" of Ashkiani et al., "GPU Multisplit", PPoPP 2016, sec. 4); uvec4 ballots work up to 128
