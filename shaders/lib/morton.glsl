@@ -22,7 +22,20 @@ uint64_t mortonSpread3(uint v) {
     return x;
 }
 
+// The same for the low 10 bits in 32-bit arithmetic: for 30-bit codes, LLVM keeps this in vector registers
+// on llvmpipe, where it scalarized the 64-bit chain lane by lane (docs/bvh.md, "Round 3").
+uint mortonSpread3x10(uint v) {
+    v &= 0x3FFu;
+    v = (v | (v << 16)) & 0x030000FFu;
+    v = (v | (v << 8)) & 0x0300F00Fu;
+    v = (v | (v << 4)) & 0x030C30C3u;
+    v = (v | (v << 2)) & 0x09249249u;
+    return v;
+}
+
 uint64_t mortonEncode(uvec3 q) {
+    if (kMortonBits == 30u)
+        return uint64_t(mortonSpread3x10(q.x) | (mortonSpread3x10(q.y) << 1) | (mortonSpread3x10(q.z) << 2));
     return mortonSpread3(q.x) | (mortonSpread3(q.y) << 1) | (mortonSpread3(q.z) << 2);
 }
 
