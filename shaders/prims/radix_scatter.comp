@@ -96,7 +96,11 @@ void main() {
         // Every lane has read its digit's offset before any lane advances it, and the advance is visible to
         // the next row.
         subgroupBarrier();
-        if (valid) sOffsets[offsets + digit] = pos - rank + count;
+        // count != 0 always holds for a valid lane; the test gives count a second, vector use. llvmpipe's LLVM
+        // otherwise rewrites extractelement(f(v), lane) as f(extractelement(v, lane)) through every
+        // single-use vector op, so the counting (seven compares and adds) ran lane by lane inside the
+        // store's lane loop: spheres-1M bvh/sort/scatter x0.82-0.86 with the test (docs/prims.md).
+        if (valid && count != 0u) sOffsets[offsets + digit] = pos - rank + count;
         subgroupBarrier();
         if (valid) {
             storeKey(pc.keysOut, pos, key);
