@@ -235,7 +235,7 @@ private:
         reporter_.report({name, n, "Mpairs/s", mpairs, "std::stable_sort", n / (stableMs * 1e3), note});
         reporter_.report({name, n, "Mpairs/s", mpairs, "cpu_lsd_radix_2threads", n / (radixMs * 1e3), note});
         double bytesPerPass = 2.0 * double(n) * (sizeof(Key) + 4);
-        double sortGBs = RadixSort::passCount(keyBits) * bytesPerPass / (ms * 1e6);
+        double sortGBs = sort_.passCount(keyBits) * bytesPerPass / (ms * 1e6);
         reporter_.report({name + "_traffic", n, "GB/s", sortGBs, "copy_shader", copyGBs,
                           "pairs read and written once per pass, over the sort scope's GPU time"});
     }

@@ -26,7 +26,13 @@
 namespace rt {
 
 struct LbvhBuilder::Impl {
-    Impl(const Context& c, const BuildOptions& o) : ctx(c), bounds(c), morton(c, o.mortonBits), sort(c) {
+    Impl(const Context& c, const BuildOptions& o, const LbvhBuilderTuning& t)
+        : ctx(c),
+          bounds(c),
+          morton(c, o.mortonBits),
+          sort(c,
+               RadixSortOptions{.digitBits = t.sortDigitBits != 0 ? t.sortDigitBits
+                                                                  : defaultSortDigitBits(c, o.mortonBits)}) {
         if (o.builder == BuilderKind::SplitList) {
             splitList.emplace(c, o.mortonBits);
             layout.emplace(c);
@@ -79,10 +85,14 @@ struct LbvhBuilder::Impl {
     }
 };
 
+uint32_t defaultSortDigitBits(const Context& ctx, uint32_t mortonBits) {
+    return ctx.info().type == "CPU" && mortonBits == 30 ? 10u : 8u;
+}
+
 LbvhBuilder::LbvhBuilder(const Context& ctx, const BuildOptions& options, const LbvhBuilderTuning& tuning)
     : options_(options), tuning_(tuning) {
     validate(options_);
-    impl_ = std::make_unique<Impl>(ctx, options_);
+    impl_ = std::make_unique<Impl>(ctx, options_, tuning_);
 }
 
 LbvhBuilder::~LbvhBuilder() = default;
@@ -173,27 +183,35 @@ void LbvhBuilder::record(CommandRecorder& rec, const GpuSceneGeometry& geometry)
         m.bounds.record(rec, geometry, m.header.address());
         rec.barrier();
     }
+    // The sort ends in bvh/keys (and bvh/prim-ids): with an odd number of passes the codes start in the
+    // alternates.
+    const bool oddPasses = m.sort.resultInAlternate(options_.mortonBits);
+    Buffer& codes = oddPasses ? m.keysAlt : m.keys;
+    Buffer& codeIds = oddPasses && options_.mortonBits == 63 ? m.primIdsAlt : m.primIds;
     {
         auto scope = rec.scope("morton");
-        m.morton.record(rec,
-                        gpu::BvhMortonPush{m.header.address(), m.keys.address(), m.primIds.address(), n,
-                                           options_.centroid == CentroidKind::BBox ? gpu::kBvhCentroidBBox
-                                                                                   : gpu::kBvhCentroidBarycenter,
-                                           options_.lattice == MortonLattice::Cube ? 1u : 0u, 0},
-                        texels);
+        m.morton.record(
+            rec,
+            gpu::BvhMortonPush{
+                m.header.address(), codes.address(), codeIds.address(), n,
+                options_.centroid == CentroidKind::BBox ? gpu::kBvhCentroidBBox : gpu::kBvhCentroidBarycenter,
+                options_.lattice == MortonLattice::Cube ? 1u : 0u, 0},
+            texels);
         rec.barrier();
     }
     // RadixSort opens its own "sort" scope, so the stage reads bvh/sort. The codes' bits above mortonBits
-    // are 0 and need no pass: 4 passes for 30-bit codes (keys only: the ids ride in the high words), 8 for
-    // 63-bit ones (ids as values), both ending in keys/primIds.
-    RadixSortBuffers buffers{DeviceSpan(m.keys), DeviceSpan(), DeviceSpan(m.keysAlt), DeviceSpan()};
+    // are 0 and need no pass: 30-bit codes are sorted keys only (the ids ride in the high words), 63-bit
+    // ones with the ids as values.
+    Buffer& codesAlt = oddPasses ? m.keys : m.keysAlt;
+    RadixSortBuffers buffers{DeviceSpan(codes), DeviceSpan(), DeviceSpan(codesAlt), DeviceSpan()};
     if (options_.mortonBits == 63) {
-        buffers.values = DeviceSpan(m.primIds);
-        buffers.valuesAlt = DeviceSpan(m.primIdsAlt);
+        buffers.values = DeviceSpan(codeIds);
+        buffers.valuesAlt = DeviceSpan(oddPasses ? m.primIds : m.primIdsAlt);
     }
     RadixSortResult sorted = m.sort.record(rec, buffers, KeyWidth::Bits64, options_.mortonBits,
                                            ElementCount::fromHost(n), DeviceSpan(m.sortScratch));
-    if (sorted.inAlternate) throw std::logic_error("LbvhBuilder expects the sorted codes back in bvh/keys");
+    if (sorted.keys.address != m.keys.address())
+        throw std::logic_error("LbvhBuilder expects the sorted codes back in bvh/keys");
     recordTree(rec, texels, n);
 }
 

@@ -46,7 +46,13 @@ struct LbvhBuilderTuning {
     // karras: lbvh_bottom_up reaches the node array by device address even where it fits one storage-buffer
     // binding (the path taken for node arrays above maxStorageBufferRange).
     bool nodesByAddress = false;
+    // bvh/sort's digit width; 0 = the device's choice (sortDigitBits below).
+    uint32_t sortDigitBits = 0;
 };
+
+// bvh/sort's digit width by default: 10 bits (3 passes) for 30-bit codes on CPU devices, where a pass costs
+// more than a 4x longer histogram (docs/bvh.md, "Round 3"); else 8.
+uint32_t defaultSortDigitBits(const Context& ctx, uint32_t mortonBits);
 
 class LbvhBuilder {
 public:

@@ -37,16 +37,33 @@ RadixSort::RadixSort(const Context& ctx, const RadixSortOptions& options)
             throw std::logic_error("RadixSort: more than 8 subgroups per workgroup");
         shape_.subgroups = options.subgroupsPerWorkgroup;
     }
+    if (options.digitBits != 0) {
+        if (options.digitBits > gpu::kRadixMaxDigitBits ||
+            (1u << options.digitBits) % shape_.subgroupSize != 0)
+            throw std::logic_error("RadixSort: " + std::to_string(options.digitBits) +
+                                   "-bit digits; 2^digitBits must be a multiple of the subgroup size (" +
+                                   std::to_string(shape_.subgroupSize) + ") and digitBits at most " +
+                                   std::to_string(gpu::kRadixMaxDigitBits));
+        digitBits_ = options.digitBits;
+    }
+    if (uint64_t{shape_.subgroups} * buckets() * 4 > ctx.info().maxComputeSharedMemoryBytes)
+        throw std::logic_error("RadixSort: " + std::to_string(digitBits_) + "-bit digits need " +
+                               std::to_string(uint64_t{shape_.subgroups} * buckets() * 4) +
+                               " bytes of shared memory per workgroup, more than the device has");
     setup_ = ComputePipeline(
-        ctx, PipelineDesc{"prims/radix_setup", ctx.subgroupSize(), sizeof(gpu::RadixSetupPush)});
+        ctx, PipelineDesc{"prims/radix_setup", ctx.subgroupSize(), sizeof(gpu::RadixSetupPush), {buckets()}});
     dispatchArgs_ = Buffer(ctx, 16, MemoryUsage::DeviceLocal, "prims/radix-dispatch-args");
     for (uint32_t words = 1; words <= 2; ++words) {
         std::vector<uint32_t> spec = {shape_.rows, words, shape_.matchWithShuffles ? 1u : 0u};
-        histogram_[words - 1] = ComputePipeline(
-            ctx, PipelineDesc{"prims/radix_histogram", shape_.workgroupSize(), sizeof(gpu::RadixPush), spec});
+        std::vector<uint32_t> histogramSpec = spec;
+        histogramSpec.push_back(digitBits_);
+        histogram_[words - 1] =
+            ComputePipeline(ctx, PipelineDesc{"prims/radix_histogram", shape_.workgroupSize(),
+                                              sizeof(gpu::RadixPush), histogramSpec});
         for (uint32_t withValues = 0; withValues <= 1; ++withValues) {
             std::vector<uint32_t> scatterSpec = spec;
             scatterSpec.push_back(withValues);
+            scatterSpec.push_back(digitBits_);
             scatter_[words - 1][withValues] = ComputePipeline(
                 ctx,
                 PipelineDesc{"prims/radix_scatter", shape_.workgroupSize(), sizeof(gpu::RadixPush), scatterSpec});
@@ -55,7 +72,7 @@ RadixSort::RadixSort(const Context& ctx, const RadixSortOptions& options)
 }
 
 VkDeviceSize RadixSort::scratchBytes(uint32_t maxCount) const {
-    uint32_t histogramLength = chunksFor(maxCount, shape_.chunkSize()) * gpu::kRadixBuckets;
+    uint32_t histogramLength = chunksFor(maxCount, shape_.chunkSize()) * buckets();
     return kHistogramCountBytes + prims_detail::alignUp(VkDeviceSize(histogramLength) * 4, 256) +
            scan_.scratchBytes(histogramLength);
 }
@@ -88,7 +105,7 @@ RadixSortResult RadixSort::record(CommandRecorder& rec, const RadixSortBuffers& 
         rec.barrier();
         return result;
     }
-    const uint32_t maxHistogram = maxChunks * gpu::kRadixBuckets;
+    const uint32_t maxHistogram = maxChunks * buckets();
     const uint64_t workgroups = (maxChunks + shape_.subgroups - 1) / shape_.subgroups;
     DeviceSpan histogramCount = scratch.subspan(0, 4);
     DeviceSpan histogram = scratch.subspan(kHistogramCountBytes, VkDeviceSize(maxHistogram) * 4);
@@ -98,7 +115,7 @@ RadixSortResult RadixSort::record(CommandRecorder& rec, const RadixSortBuffers& 
 
     // The histogram scan needs its own length: known here for a host count, computed on the GPU otherwise.
     ElementCount scanCount =
-        ElementCount::fromHost(chunksFor(count.host, shape_.chunkSize()) * gpu::kRadixBuckets);
+        ElementCount::fromHost(chunksFor(count.host, shape_.chunkSize()) * buckets());
     if (count.onDevice()) {
         gpu::RadixSetupPush setup{count.device,      histogramCount.address, dispatchArgs_.address(),
                                   count.max,         shape_.chunkSize(),     shape_.subgroups,
@@ -131,8 +148,8 @@ RadixSortResult RadixSort::record(CommandRecorder& rec, const RadixSortBuffers& 
         push.countAddress = count.device;
         push.hostCount = count.host;
         push.maxCount = count.max;
-        push.shift = pass * gpu::kRadixBits;
-        push.digitBits = std::min(gpu::kRadixBits, keyBits - pass * gpu::kRadixBits);
+        push.shift = pass * digitBits_;
+        push.digitBits = std::min(digitBits_, keyBits - pass * digitBits_);
         {
             auto stage = rec.scope("histogram");
             rec.bind(histogramPipeline);

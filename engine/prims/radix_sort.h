@@ -1,6 +1,7 @@
 #pragma once
 // Stable LSD radix sort of key-value pairs: 32- or 64-bit keys, uint32 values, only the low `keyBits` key
-// bits (ceil(keyBits / 8) passes of 8-bit digits: a 30-bit Morton code takes 4, a 63-bit one 8). Each pass
+// bits (ceil(keyBits / d) passes of d-bit digits, d = 8 unless RadixSortOptions::digitBits says otherwise:
+// a 30-bit Morton code takes 4, or 3 with 10-bit digits, a 63-bit one 8). Each pass
 // is reduce-then-scan (Merrill & Grimshaw 2011): digit histograms per chunk (2048 keys on GPUs, 8192 on CPU
 // devices, each owned by one subgroup), one PrefixScan of them, then a scatter that ranks keys stably inside
 // each chunk with subgroup ballots or shuffles. No work-group waits for another, no subgroup waits for
@@ -38,6 +39,9 @@ struct RadixSortOptions {
     RadixRanking ranking = RadixRanking::Auto;
     uint32_t chunkKeys = 0;              // keys per subgroup chunk, a multiple of the subgroup size; 0 = auto
     uint32_t subgroupsPerWorkgroup = 0;  // independent chunks per workgroup, 1..8; 0 = auto
+    // Bits per digit, 1..11 (gpu::kRadixMaxDigitBits) with 2^digitBits a multiple of the subgroup size; 0
+    // = 8. Wider digits mean fewer passes and a longer histogram: 10-bit digits sort 30-bit keys in 3 passes.
+    uint32_t digitBits = 0;
 };
 
 struct RadixSortResult {
@@ -50,12 +54,16 @@ class RadixSort {
 public:
     explicit RadixSort(const Context& ctx, const RadixSortOptions& options = {});
 
-    static uint32_t passCount(uint32_t keyBits) { return (keyBits + 7) / 8; }
-    static bool resultInAlternate(uint32_t keyBits) { return passCount(keyBits) % 2 == 1; }
+    static uint32_t passCount(uint32_t keyBits, uint32_t digitBits) {
+        return (keyBits + digitBits - 1) / digitBits;
+    }
+    uint32_t passCount(uint32_t keyBits) const { return passCount(keyBits, digitBits_); }
+    bool resultInAlternate(uint32_t keyBits) const { return passCount(keyBits) % 2 == 1; }
+    uint32_t digitBits() const { return digitBits_; }
 
     // Scratch for up to maxCount pairs: the digit histograms (about maxCount / 8 uint32) and their scan.
     VkDeviceSize scratchBytes(uint32_t maxCount) const;
-    // Keys per chunk (one subgroup's share of a pass): the histogram holds 256 counters per chunk.
+    // Keys per chunk (one subgroup's share of a pass): the histogram holds 2^digitBits counters per chunk.
     uint32_t chunkSize() const { return shape_.chunkSize(); }
     bool ranksWithShuffles() const { return shape_.matchWithShuffles; }
 
@@ -67,6 +75,8 @@ public:
 private:
     PrefixScan scan_;
     prims_detail::SortShape shape_;
+    uint32_t digitBits_ = 8;  // gpu::kRadixBits
+    uint32_t buckets() const { return 1u << digitBits_; }
     ComputePipeline setup_;
     ComputePipeline histogram_[2];  // by key words - 1
     ComputePipeline scatter_[2][2];  // by key words - 1, then 1 with values

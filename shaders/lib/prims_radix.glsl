@@ -19,11 +19,13 @@ void storeKey(uint64_t address, uint index, uvec2 key) {
     }
 }
 
-// This pass's digit: pc.digitBits bits from bit pc.shift. Shifts are multiples of kRadixBits, so a digit
-// never straddles the two words of a 64-bit key.
+// This pass's digit: pc.digitBits bits from bit pc.shift. With digits that are not 8 bits wide a digit may
+// straddle the two words of a 64-bit key (bits 30-39 for 10-bit digits).
 uint keyDigit(uvec2 key) {
-    uint word = pc.shift >= 32u ? key.y : key.x;
-    return (word >> (pc.shift & 31u)) & ((1u << pc.digitBits) - 1u);
+    uint s = pc.shift & 31u;
+    uint word = pc.shift >= 32u ? key.y : ((key.x >> s) | (s != 0u ? key.y << (32u - s) : 0u));
+    if (pc.shift >= 32u) word >>= s;
+    return word & ((1u << pc.digitBits) - 1u);
 }
 
 #endif

@@ -12,12 +12,15 @@
 
 layout(constant_id = 2) const uint kRows = 64;
 layout(constant_id = 3) const uint kKeyWords = 1;
+// 4: the scatter's ranking choice, unused here; 5: the digit width (RadixSortOptions::digitBits).
+layout(constant_id = 5) const uint kDigitBits = 8;
+const uint kBuckets = 1u << kDigitBits;  // a multiple of the subgroup size (RadixSort checks)
 layout(push_constant, scalar) uniform Push { RadixPush pc; };
 
 #include "lib/prims_radix.glsl"
 
 const uint kSubgroups = kWorkgroupSize / kSubgroupSize;
-shared uint sCounts[kSubgroups * kRadixBuckets];
+shared uint sCounts[kSubgroups * kBuckets];
 
 void main() {
     const uint chunkSize = kRows * kSubgroupSize;
@@ -26,15 +29,15 @@ void main() {
     uint chunk = linearGroupIndex() * kSubgroups + gl_SubgroupID;
     if (chunk >= chunkCount) return;  // uniform per subgroup
     uint lane = gl_SubgroupInvocationID;
-    uint counts = gl_SubgroupID * kRadixBuckets;
-    [[unroll]] for (uint r = 0u; r < kRadixBuckets / kSubgroupSize; ++r) sCounts[counts + r * kSubgroupSize + lane] = 0u;
+    uint counts = gl_SubgroupID * kBuckets;
+    [[unroll]] for (uint r = 0u; r < kBuckets / kSubgroupSize; ++r) sCounts[counts + r * kSubgroupSize + lane] = 0u;
     subgroupBarrier();
     uint first = chunk * chunkSize + lane;
     uint last = min(n, (chunk + 1u) * chunkSize);
     for (uint idx = first; idx < last; idx += kSubgroupSize) atomicAdd(sCounts[counts + keyDigit(loadKey(pc.keysIn, idx))], 1u);
     subgroupBarrier();
     UintArray histogram = UintArray(pc.histogram);
-    [[unroll]] for (uint r = 0u; r < kRadixBuckets / kSubgroupSize; ++r) {
+    [[unroll]] for (uint r = 0u; r < kBuckets / kSubgroupSize; ++r) {
         uint d = r * kSubgroupSize + lane;
         histogram.v[d * chunkCount + chunk] = sCounts[counts + d];
     }

@@ -11,7 +11,8 @@
 // Two ways to find equal digits, chosen by kMatchWithShuffles:
 //  - ballots: one subgroupBallot per digit bit narrows the lanes with an equal digit (the "warp-level
 //    multisplit" of Ashkiani et al., "GPU Multisplit", PPoPP 2016, sec. 4); uvec4 ballots work up to 128
-//    lanes; cost 8 ballots per row whatever the subgroup size, the right choice on 32- and 64-wide GPUs.
+//    lanes; cost one ballot per digit bit per row whatever the subgroup size, the right choice on 32- and
+//    64-wide GPUs.
 //  - shuffles: kSubgroupSize - 1 rotations compare every lane with every other; on lavapipe a shuffle is
 //    one vector permute while a ballot is a loop over the lanes, so this is ~4x cheaper at 8 lanes.
 // Contract: reads keysIn/valuesIn[0 .. n) and the scanned histogram; writes keysOut/valuesOut[0 .. n)
@@ -28,13 +29,16 @@ layout(constant_id = 3) const uint kKeyWords = 1;
 layout(constant_id = 4) const uint kMatchWithShuffles = 0;
 // 0: keys only (RadixSortBuffers without values), for keys that carry their payload in their high bits.
 layout(constant_id = 5) const uint kHasValues = 1;
+// The digit width (RadixSortOptions::digitBits): 1 << kDigitBits buckets, a multiple of the subgroup size.
+layout(constant_id = 6) const uint kDigitBits = 8;
+const uint kBuckets = 1u << kDigitBits;
 layout(push_constant, scalar) uniform Push { RadixPush pc; };
 
 #include "lib/prims_radix.glsl"
 
 const uint kSubgroups = kWorkgroupSize / kSubgroupSize;
-// sOffsets[s * kRadixBuckets + d]: where subgroup s writes its next key with digit d.
-shared uint sOffsets[kSubgroups * kRadixBuckets];
+// sOffsets[s * kBuckets + d]: where subgroup s writes its next key with digit d.
+shared uint sOffsets[kSubgroups * kBuckets];
 
 // For this lane's digit among the valid lanes: how many lower lanes share it, and how many lanes in all.
 void matchDigit(uint digit, bool valid, out uint rank, out uint count) {
@@ -52,7 +56,7 @@ void matchDigit(uint digit, bool valid, out uint rank, out uint count) {
         count = rank + 1u + above;
     } else {
         uvec4 peers = subgroupBallot(valid);
-        [[unroll]] for (uint b = 0u; b < kRadixBits; ++b) {
+        [[unroll]] for (uint b = 0u; b < kDigitBits; ++b) {
             bool bit = ((digit >> b) & 1u) != 0u;
             uvec4 votes = subgroupBallot(bit);
             peers &= bit ? votes : ~votes;
@@ -69,9 +73,9 @@ void main() {
     uint chunk = linearGroupIndex() * kSubgroups + gl_SubgroupID;
     if (chunk >= chunkCount) return;  // uniform per subgroup
     uint lane = gl_SubgroupInvocationID;
-    uint offsets = gl_SubgroupID * kRadixBuckets;
+    uint offsets = gl_SubgroupID * kBuckets;
     UintArray histogram = UintArray(pc.histogram);
-    [[unroll]] for (uint r = 0u; r < kRadixBuckets / kSubgroupSize; ++r) {
+    [[unroll]] for (uint r = 0u; r < kBuckets / kSubgroupSize; ++r) {
         uint d = r * kSubgroupSize + lane;
         sOffsets[offsets + d] = histogram.v[d * chunkCount + chunk];
     }

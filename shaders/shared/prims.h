@@ -9,9 +9,11 @@
 
 RT_GPU_BEGIN
 
-// Radix sort digits: 8 bits, 256 buckets; a 32-bit key takes 4 passes, a 30-bit key 4 (8+8+8+6).
+// Radix sort digits: 8 bits (256 buckets) unless RadixSortOptions::digitBits says otherwise (up to
+// kRadixMaxDigitBits); a 32-bit key takes 4 passes, a 30-bit key 4 (8+8+8+6), or 3 with 10-bit digits.
 RT_GPU_CONST kRadixBits = 8;
 RT_GPU_CONST kRadixBuckets = 256;
+RT_GPU_CONST kRadixMaxDigitBits = 11;
 
 // ScanPush::flags bits.
 RT_GPU_CONST kScanInclusive = 1;  // downsweep: out[i] = sum(in[0..i]) instead of sum(in[0..i))
@@ -68,23 +70,26 @@ struct CompactPush {
     uint maxCount;
 };
 
-// prims/radix_histogram and prims/radix_scatter: one 8-bit LSD pass. histogram[d * chunkCount + c] is the
-// count of digit d in chunk c (digit-major, so one exclusive scan of it gives every chunk its offsets).
+// prims/radix_histogram and prims/radix_scatter: one LSD pass over a digit of up to the pipelines' digit
+// width (their specialization constant kDigitBits, 1 << kDigitBits buckets). histogram[d * chunkCount + c]
+// is the count of digit d in chunk c (digit-major, so one exclusive scan of it gives every chunk its
+// offsets).
 struct RadixPush {
     RtDeviceAddress keysIn;    // uint32, or uint64 when the kKeyWords spec constant is 2
     RtDeviceAddress valuesIn;  // uint32
     RtDeviceAddress keysOut;
     RtDeviceAddress valuesOut;
-    RtDeviceAddress histogram;  // kRadixBuckets * chunkCount uint32; scanned in place between the kernels
+    RtDeviceAddress histogram;  // buckets * chunkCount uint32; scanned in place between the kernels
     RtDeviceAddress countAddress;
     uint hostCount;
     uint maxCount;
-    uint shift;      // lowest key bit of this pass's digit, a multiple of kRadixBits
-    uint digitBits;  // 1..8: fewer on the last pass of a keyBits that is not a multiple of 8
+    uint shift;      // lowest key bit of this pass's digit, a multiple of the digit width
+    uint digitBits;  // 1..digit width: fewer on the last pass of a keyBits that is not a multiple of it
 };
 
-// prims/radix_setup: for a device count, writes ceil(min(count, maxCount) / chunkSize) * kRadixBuckets, the
-// histogram length, so the histogram scan can read its own count from the GPU.
+// prims/radix_setup: for a device count, writes ceil(min(count, maxCount) / chunkSize) * buckets, the
+// histogram length, so the histogram scan can read its own count from the GPU (buckets: its
+// specialization constant 2).
 struct RadixSetupPush {
     RtDeviceAddress countAddress;
     RtDeviceAddress histogramCountAddress;

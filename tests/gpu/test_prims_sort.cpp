@@ -130,7 +130,7 @@ protected:
             deviceCount ? ElementCount::fromDevice(c->count.address(), capacity) : ElementCount::fromHost(n);
         RadixSortResult result = sort.record(rec, buffers, width, keyBits, count, c->scratch);
         c->inAlternate = result.inAlternate;
-        EXPECT_EQ(result.inAlternate, RadixSort::resultInAlternate(keyBits));
+        EXPECT_EQ(result.inAlternate, sort.resultInAlternate(keyBits));
         return c;
     }
 
@@ -184,10 +184,12 @@ TEST_F(PrimsSortTest, EdgeSizesAndDistributions32) {
 
 TEST_F(PrimsSortTest, FewerKeyBitsIgnoreTheBitsAbove) {
     RadixSort sort(ctx());
-    EXPECT_EQ(RadixSort::passCount(30), 4u);
-    EXPECT_EQ(RadixSort::passCount(32), 4u);
-    EXPECT_EQ(RadixSort::passCount(33), 5u);
-    EXPECT_EQ(RadixSort::passCount(63), 8u);
+    EXPECT_EQ(sort.passCount(30), 4u);
+    EXPECT_EQ(sort.passCount(32), 4u);
+    EXPECT_EQ(sort.passCount(33), 5u);
+    EXPECT_EQ(sort.passCount(63), 8u);
+    EXPECT_EQ(RadixSort::passCount(30, 10), 3u);
+    EXPECT_EQ(RadixSort::passCount(64, 11), 6u);
     std::vector<std::unique_ptr<SortCase>> cases;
     CommandRecorder rec(ctx());
     uint32_t seed = 50;
@@ -273,6 +275,68 @@ TEST_F(PrimsSortTest, KeysOnlyCarryTheBitsAbove) {
     EXPECT_THROW(sort.record(rec, RadixSortBuffers{keys, keys, keys, DeviceSpan()}, KeyWidth::Bits64, 30,
                              ElementCount::fromHost(64), scratch),
                  std::logic_error);
+}
+
+// Digits other than 8 bits: 10 (the LBVH build's 30-bit codes on CPU devices: 3 passes, the result in the
+// alternates), 11 (the widest), and the narrowest the subgroup allows. 64-bit keys with 10- or 11-bit digits
+// have digits that straddle the two words (bits 30-39, 33-43); device counts; both rankings and the GPU
+// shape; keys-only 64-bit sorts that carry a payload above keyBits.
+TEST_F(PrimsSortTest, DigitWidths) {
+    uint32_t sg = ctx().subgroupSize();
+    uint32_t narrowest = 0;
+    while ((1u << narrowest) < sg) ++narrowest;
+    // (digit width, shape): 0 = the device's, 1 = the GPU shape with ballots. Each RadixSort compiles its
+    // own seven pipelines, so three of them keep the test short.
+    const std::pair<uint32_t, uint32_t> configs[] = {{10u, 0u}, {11u, 1u}, {narrowest, 0u}};
+    for (auto [digitBits, shape] : configs) {
+        {
+            RadixSortOptions options;
+            if (shape == 1) options = RadixSortOptions{RadixRanking::Ballots, 2048 / sg * sg, 2};
+            options.digitBits = digitBits;
+            RadixSort sort(ctx(), options);
+            ASSERT_EQ(sort.digitBits(), digitBits);
+            SCOPED_TRACE(std::to_string(digitBits) + "-bit digits, shape " + std::to_string(shape));
+            std::vector<std::unique_ptr<SortCase>> cases;
+            CommandRecorder rec(ctx());
+            uint32_t seed = 300 + digitBits * 10 + shape;
+            uint32_t tile = sort.chunkSize();
+            for (uint32_t n : {0u, 1u, 257u, tile + 1, 3 * tile + 5})
+                cases.push_back(
+                    prepare(sort, rec, n, KeyWidth::Bits32, 32, Distribution::Random, n % 2 == 1, seed++));
+            for (uint32_t bits : {30u, 7u, 20u})
+                cases.push_back(prepare(sort, rec, 20011, KeyWidth::Bits32, bits, Distribution::FewDistinct,
+                                        false, seed++));
+            for (uint32_t bits : {64u, 40u, 63u})
+                cases.push_back(prepare(sort, rec, 2 * tile + 3, KeyWidth::Bits64, bits, Distribution::Random,
+                                        bits == 40u, seed++));
+            cases.push_back(
+                prepare(sort, rec, 5003, KeyWidth::Bits64, 64, Distribution::HighBitsOnly, false, seed++));
+            rec.submitAndWait();
+            for (const auto& c : cases) check(*c);
+
+            // Keys only: 30 code bits below a 32-bit payload that must ride along unsorted.
+            const uint32_t n = 30011;
+            std::mt19937_64 rng(digitBits + shape);
+            std::vector<uint64_t> keys(n);
+            for (uint32_t i = 0; i < n; ++i) keys[i] = (rng() & ((1ull << 30) - 1)) | (uint64_t(i) << 32);
+            Buffer in(ctx(), uint64_t(n) * 8, MemoryUsage::DeviceLocal, "test/digits-keys");
+            Buffer alt(ctx(), uint64_t(n) * 8, MemoryUsage::DeviceLocal, "test/digits-keys-alt");
+            Buffer scratch(ctx(), sort.scratchBytes(n), MemoryUsage::DeviceLocal, "test/digits-scratch");
+            in.upload(keys);
+            RadixSortResult result = sort.record(rec, RadixSortBuffers{in, DeviceSpan(), alt, DeviceSpan()},
+                                                 KeyWidth::Bits64, 30, ElementCount::fromHost(n), scratch);
+            rec.submitAndWait();
+            EXPECT_EQ(result.inAlternate, sort.resultInAlternate(30));
+            std::vector<uint64_t> expected = keys;
+            std::stable_sort(expected.begin(), expected.end(),
+                             [](uint64_t x, uint64_t y) { return uint32_t(x) < uint32_t(y); });
+            EXPECT_EQ((result.inAlternate ? alt : in).download<uint64_t>(n), expected);
+        }
+    }
+    EXPECT_THROW(RadixSort(ctx(), RadixSortOptions{.digitBits = 12}), std::logic_error);
+    if (sg > 1) {
+        EXPECT_THROW(RadixSort(ctx(), RadixSortOptions{.digitBits = narrowest - 1}), std::logic_error);
+    }
 }
 
 // A GPU count well below the maximum the scratch was sized for, and one above it (clamped to the maximum).
