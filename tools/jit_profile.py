@@ -4,14 +4,16 @@
 llvmpipe compiles every shader to x86 code in anonymous executable pages, which perf samples but cannot
 name. This script runs a command (typically a rendertool-bench run long enough to sit in the pass of
 interest), samples it with `perf record` after a delay, copies the JIT pages out of the still-running
-process with gdb, disassembles them with objdump and prints, per page range, its share of the samples and
+process (/proc/PID/mem), disassembles them with objdump and prints, per page range, its share of the samples and
 its hottest 64-byte windows; the annotated listings (samples per instruction) go to --out.
 
     tools/jit_profile.py --delay 12 --seconds 5 -- \\
         build/release/app/rendertool-bench trace --quick --runs 1000
+    RENDERTOOL_BENCH_SCENES=/nonexistent RENDERTOOL_BENCH_BVH_CONFIGS=karras30 tools/jit_profile.py \\
+        --after-output cpu-sah/spheres-1M --delay 3 -- build/release/app/rendertool-bench bvh --quick --json --runs 150
 
-Needs perf, gdb and objdump (Debian: linux-perf, gdb, binutils) and permission to ptrace the child (root,
-or kernel.yama.ptrace_scope = 0). Samples land a few instructions after the one that stalled (skid): a
+Needs perf and objdump (Debian: linux-perf, binutils) and permission to read the child's memory (root, or
+kernel.yama.ptrace_scope = 0). Samples land a few instructions after the one that stalled (skid): a
 load that misses shows as time on the instruction after it. docs/trace.md ("Round 7") and docs/bvh.md
 ("Round 3") show what the listings revealed: per-lane loops for every buffer-reference access, texel
 fetches as called functions, and single-use vector chains scalarized into those loops.
@@ -23,12 +25,16 @@ import re
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--delay", type=float, default=10.0, help="seconds to wait before sampling")
+    parser.add_argument("--delay", type=float, default=10.0,
+                        help="seconds to wait before sampling (after --after-output's text, if given)")
+    parser.add_argument("--after-output", default=None,
+                        help="start the delay once a line of the command's output contains this text")
     parser.add_argument("--seconds", type=float, default=5.0, help="seconds to sample")
     parser.add_argument("--frequency", type=int, default=4000, help="perf sampling frequency (Hz)")
     parser.add_argument("--windows", type=int, default=12, help="hottest 64-byte windows to print per range")
@@ -41,8 +47,20 @@ def main():
     out = args.out or tempfile.mkdtemp(prefix="jit-profile-")
     os.makedirs(out, exist_ok=True)
 
-    child = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    seen = threading.Event()
+    if args.after_output is None:
+        seen.set()
+    child = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+
+    def drain():  # keeps the pipe from filling, and watches for the text
+        for line in child.stdout:
+            if args.after_output is not None and args.after_output in line:
+                seen.set()
+        seen.set()
+
+    threading.Thread(target=drain, daemon=True).start()
     try:
+        seen.wait()
         time.sleep(args.delay)
         if child.poll() is not None:
             sys.exit("jit_profile: the command ended before the delay was over; make it run longer")
@@ -57,10 +75,15 @@ def main():
                 if len(fields) == 5 and "x" in fields[1] and fields[3] == "00:00":
                     lo, hi = (int(x, 16) for x in fields[0].split("-"))
                     ranges.append((lo, hi))
-        gdb = ["gdb", "-p", str(child.pid), "-batch"]
-        for lo, hi in ranges:
-            gdb += ["-ex", f"dump binary memory {out}/{lo:x}.bin {lo:#x} {hi:#x}"]
-        subprocess.run(gdb, capture_output=True)
+        with open(f"/proc/{child.pid}/mem", "rb") as memory:
+            for lo, hi in ranges:
+                try:
+                    memory.seek(lo)
+                    code = memory.read(hi - lo)
+                except OSError:
+                    continue  # unmapped since /proc/PID/maps was read
+                with open(f"{out}/{lo:x}.bin", "wb") as dump:
+                    dump.write(code)
     finally:
         child.kill()
         child.wait()

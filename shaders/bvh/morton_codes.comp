@@ -33,6 +33,12 @@ void main() {
     // precise: the CPU reference evaluates (lo + hi) / 2 and (a + b + c) / 3 in the same order.
     precise vec3 centre = pc.centroidMode == kBvhCentroidBBox ? (lo + hi) * 0.5 : (a + b + c) / 3.0;
     uint64_t code = mortonEncode(mortonLattice(centre, sceneLo, sceneHi, pc.cubeLattice != 0u));
+    // Never true: codeGuard is 0 and every code is below 2^63. The comparison only gives `code` a second,
+    // vector use. LLVM under llvmpipe otherwise moves extractelement(f(v), lane) through every single-use
+    // vector op, so a value computed only to be stored (the bit interleave) ran lane by lane in scalar code
+    // inside the key store's loop over the lanes: spheres-1M bvh/morton 9.2 -> 7.5 ms (docs/bvh.md). The
+    // form matters: compared with ~codeGuard instead, the chain stayed scalar.
+    if (code == uint64_t(pc.codeGuard) - 1ul) return;
     if (kMortonBits == 30u) {
         Uint64Array(pc.keys).v[i] = code | (uint64_t(i) << 32);
     } else {

@@ -65,7 +65,7 @@ struct BvhMortonPush {
     uint primCount;
     uint centroidMode;  // kBvhCentroidBarycenter or kBvhCentroidBBox
     uint cubeLattice;   // 1: MortonLattice::Cube, 0: the seed's box lattice
-    uint pad0;
+    uint codeGuard;     // 0; a value the compiler cannot see (bvh/morton_codes.comp)
 };
 
 struct BvhSplitMarkersPush {
