@@ -111,24 +111,14 @@ void BindingSet::release() {
 
 void BindingSet::writeTexelBuffer(uint32_t binding, const TexelBufferView& view, uint32_t arrayElement) {
     VkBufferView handle = view.handle();
-    VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-    write.dstSet = set_;
-    write.dstBinding = binding;
-    write.dstArrayElement = arrayElement;
-    write.descriptorCount = 1;
-    write.descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
+    VkWriteDescriptorSet write = describe(binding, arrayElement, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER);
     write.pTexelBufferView = &handle;
     vkUpdateDescriptorSets(ctx_->device(), 1, &write, 0, nullptr);
 }
 
 void BindingSet::writeImage(uint32_t binding, VkImageView view, VkSampler sampler, uint32_t arrayElement) {
     VkDescriptorImageInfo image{sampler, view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-    VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-    write.dstSet = set_;
-    write.dstBinding = binding;
-    write.dstArrayElement = arrayElement;
-    write.descriptorCount = 1;
-    write.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+    VkWriteDescriptorSet write = describe(binding, arrayElement, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER);
     write.pImageInfo = &image;
     vkUpdateDescriptorSets(ctx_->device(), 1, &write, 0, nullptr);
 }
@@ -138,13 +128,19 @@ void BindingSet::writeStorageBuffer(uint32_t binding, const Buffer& buffer, VkDe
     if (range > ctx_->info().maxStorageBufferRange)
         throw std::logic_error("BindingSet::writeStorageBuffer: range above maxStorageBufferRange");
     VkDescriptorBufferInfo info{buffer.handle(), offset, range};
+    VkWriteDescriptorSet write = describe(binding, 0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+    write.pBufferInfo = &info;
+    vkUpdateDescriptorSets(ctx_->device(), 1, &write, 0, nullptr);
+}
+
+VkWriteDescriptorSet BindingSet::describe(uint32_t binding, uint32_t arrayElement, VkDescriptorType type) const {
     VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
     write.dstSet = set_;
     write.dstBinding = binding;
+    write.dstArrayElement = arrayElement;
     write.descriptorCount = 1;
-    write.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    write.pBufferInfo = &info;
-    vkUpdateDescriptorSets(ctx_->device(), 1, &write, 0, nullptr);
+    write.descriptorType = type;
+    return write;
 }
 
 }  // namespace rt

@@ -65,6 +65,8 @@ public:
 
 private:
     void release();
+    // One descriptor of `type` at (binding, arrayElement) of this set; the caller points it at the resource.
+    VkWriteDescriptorSet describe(uint32_t binding, uint32_t arrayElement, VkDescriptorType type) const;
     const Context* ctx_ = nullptr;
     VkDescriptorSetLayout layout_ = VK_NULL_HANDLE;
     VkDescriptorPool pool_ = VK_NULL_HANDLE;
