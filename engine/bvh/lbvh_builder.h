@@ -46,7 +46,7 @@ struct LbvhBuilderTuning {
     // karras: lbvh_bottom_up reaches the node array by device address even where it fits one storage-buffer
     // binding (the path taken for node arrays above maxStorageBufferRange).
     bool nodesByAddress = false;
-    // bvh/sort's digit width; 0 = the device's choice (sortDigitBits below).
+    // bvh/sort's digit width; 0 = the device's choice (defaultSortDigitBits below).
     uint32_t sortDigitBits = 0;
 };
 

@@ -39,8 +39,9 @@ struct RadixSortOptions {
     RadixRanking ranking = RadixRanking::Auto;
     uint32_t chunkKeys = 0;              // keys per subgroup chunk, a multiple of the subgroup size; 0 = auto
     uint32_t subgroupsPerWorkgroup = 0;  // independent chunks per workgroup, 1..8; 0 = auto
-    // Bits per digit, 1..11 (gpu::kRadixMaxDigitBits) with 2^digitBits a multiple of the subgroup size; 0
-    // = 8. Wider digits mean fewer passes and a longer histogram: 10-bit digits sort 30-bit keys in 3 passes.
+    // Bits per digit (0 means 8): 1..11 (gpu::kRadixMaxDigitBits), with 2^digitBits a multiple of the
+    // subgroup size. Wider digits mean fewer passes and a longer histogram: 10-bit digits sort 30-bit keys
+    // in 3 passes.
     uint32_t digitBits = 0;
 };
 
