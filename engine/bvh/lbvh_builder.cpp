@@ -24,6 +24,14 @@
 #include "engine/vk/context.h"
 
 namespace rt {
+namespace {
+
+// Whether lbvh_bottom_up stores parent links: when reported, or for bvh/collapse, which climbs them.
+bool writesParents(const BuildOptions& o) {
+    return o.parentLinks || o.maxLeafSize > 1;
+}
+
+}  // namespace
 
 struct LbvhBuilder::Impl {
     Impl(const Context& c, const BuildOptions& o, const LbvhBuilderTuning& t)
@@ -43,7 +51,7 @@ struct LbvhBuilder::Impl {
         } else {
             root.emplace(c, o.mortonBits);
             bottomUp.emplace(c, o.mortonBits, /* collapse = */ o.maxLeafSize > 1,
-                             /* slotsThroughBinding = */ true);
+                             /* slotsThroughBinding = */ true, writesParents(o));
         }
         if (o.maxLeafSize > 1) {
             scan.emplace(c);
@@ -160,7 +168,8 @@ void LbvhBuilder::reserve(uint32_t triangleCount) {
         const bool throughBinding =
             !tuning_.nodesByAddress && LbvhBottomUpPass::fitsOneBinding(ctx, tree.sizeBytes());
         if (throughBinding != m.bottomUp->slotsThroughBinding())
-            m.bottomUp.emplace(ctx, options_.mortonBits, options_.maxLeafSize > 1, throughBinding);
+            m.bottomUp.emplace(ctx, options_.mortonBits, options_.maxLeafSize > 1, throughBinding,
+                               writesParents(options_));
         m.slotSet = m.bottomUp->makeSlotSet(ctx, tree);
     }
     m.capacity = static_cast<uint32_t>(n);
@@ -336,7 +345,7 @@ Bvh LbvhBuilder::bvh() const {
     b.nodeBuffer = &m.nodes;
     b.nodeCountAddress = m.header.address() + offsetof(gpu::BvhBuildHeader, nodeCount);
     b.primIndices = m.primIds.address();
-    b.parents = m.parents.address();
+    b.parents = options_.parentLinks ? m.parents.address() : 0;
     b.triangleCount = m.triangleCount;
     b.nodeCount = std::max(m.triangleCount, 2u) - 1;
     b.maxDepth = std::min(b.nodeCount, m.ploc ? PlocHierarchy::depthBound(b.triangleCount) : options_.mortonBits + 32);
@@ -354,7 +363,7 @@ BvhHost LbvhBuilder::download() const {
                                " nodes");
     BvhHost host;
     host.nodes = m.nodes.download<gpu::BvhNode>(nodeCount);
-    host.parents = m.parents.download<uint32_t>(nodeCount);
+    if (options_.parentLinks) host.parents = m.parents.download<uint32_t>(nodeCount);
     host.primIndices = m.primIds.download<uint32_t>(b.triangleCount);
     return host;
 }

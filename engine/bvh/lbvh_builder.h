@@ -30,7 +30,9 @@ struct Bvh {
     VkDeviceAddress nodes = 0;        // nodeCount gpu::BvhNode (bvh_node.h); node kBvhRootIndex is the root
     const Buffer* nodeBuffer = nullptr;  // the builder's buffer that `nodes` starts, texel-viewable
     VkDeviceAddress primIndices = 0;  // triangleCount uint: the triangle id of each leaf slot
-    VkDeviceAddress parents = 0;  // nodeCount uint: parent | kBvhParentRightBit, kBvhInvalidIndex at the root
+    // nodeCount uint: parent | kBvhParentRightBit, kBvhInvalidIndex at the root; 0 unless
+    // BuildOptions::parentLinks.
+    VkDeviceAddress parents = 0;
     uint32_t nodeCount = 0;       // max(triangleCount - 1, 1): the node slots (all used when maxLeafSize = 1)
     VkDeviceAddress nodeCountAddress = 0;  // uint: the nodes in use (fewer after a --max-leaf-size collapse)
     uint32_t triangleCount = 0;

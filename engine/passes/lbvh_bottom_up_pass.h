@@ -17,7 +17,9 @@ public:
     // collapse: also write keep[] and ranges[] for bvh/collapse (--max-leaf-size > 1).
     // slotsThroughBinding: write and read the child slots through a storage-buffer binding of the whole
     // node array (one 32-byte access per slot; see the shader) instead of its device address.
-    LbvhBottomUpPass(const Context& ctx, uint32_t mortonBits, bool collapse, bool slotsThroughBinding);
+    // parentLinks: write parents[] (BuildOptions::parentLinks; collapse needs them too).
+    LbvhBottomUpPass(const Context& ctx, uint32_t mortonBits, bool collapse, bool slotsThroughBinding,
+                     bool parentLinks);
     // Whether a node array of this size fits one storage-buffer binding.
     static bool fitsOneBinding(const Context& ctx, VkDeviceSize nodeBytes);
     bool slotsThroughBinding() const { return slotsThroughBinding_; }

@@ -2,7 +2,7 @@
 // bvh/hierarchy (--bvh karras), pass 2 of 2: Apetrei 2014, "Fast and Simple Agglomerative LBVH
 // Construction": the binary radix tree of Karras 2012 over the sorted, index-augmented codes, built
 // bottom-up in one pass straight into the traversal layout of shared/bvh_node.h, with its boxes, parent
-// links and height (what the split list needs bvh/layout and bvh/boxes for).
+// links (when asked for) and height (what the split list needs bvh/layout and bvh/boxes for).
 // One thread per leaf k walks towards the root. A node covering sorted positions [l, r] is the left child of
 // the node that splits at r when delta(r, r + 1) > delta(l - 1, l), else the right child of the node that
 // splits at l - 1 (delta = common prefix of the augmented keys, lib/morton.glsl; -1 past either end; the
@@ -19,8 +19,8 @@
 // every component of a global access as its own loop over the lanes, so this halves those loops.
 // Contract: reads keys[n] (sorted), the geometry texels, for 63-bit codes primIds, header.rootSplit
 // (lbvh_root.comp); visitWords[n - 1] zeroed by the caller (scratch); writes every child slot of
-// nodes[n - 1], for 30-bit codes primIds[n] (from the keys), parents[1 .. n - 2] (bvh_node.h ids; the
-// root's is lbvh_root's), header.treeHeight, and with spec constant 4 keep[n - 1] and ranges[n - 1] for
+// nodes[n - 1], for 30-bit codes primIds[n] (from the keys), with spec constant 6 parents[1 .. n - 2]
+// (bvh_node.h ids; the root's is lbvh_root's), header.treeHeight, and with spec constant 4 keep[n - 1] and ranges[n - 1] for
 // bvh/collapse. Runs only for n >= 2. Set 1 binding 0 is the node array pc.nodes points at (see
 // kSlotsThroughBinding).
 #extension GL_GOOGLE_include_directive : require
@@ -49,6 +49,9 @@ layout(constant_id = 4) const bool kCollapse = false;
 // went from 46 to 37 ms (docs/bvh.md, "Round 3"). False when the node array is larger than the device's
 // maxStorageBufferRange (lavapipe: 128 MiB, about 2M triangles); the binding then covers a prefix, unused.
 layout(constant_id = 5) const bool kSlotsThroughBinding = true;
+// Specialization constant 6: write parents[] (BuildOptions::parentLinks, or --max-leaf-size > 1 for
+// bvh/collapse). Their store was about 8 % of spheres-1M's bvh/hierarchy, and nothing else reads them.
+layout(constant_id = 6) const bool kParentLinks = true;
 
 // At most kMortonBits + 32 inner nodes on any root-to-leaf path (the common prefix of the augmented keys
 // grows by at least 1 per level); 128 bounds the loop without depending on it.
@@ -164,7 +167,7 @@ void main() {
         uint node = bvhCanonicalId(left ? r : l - 1u, rootSplit);
         uint w = 8u * node + (left ? 0u : 4u);
         writeChildSlot(slots, node, left, lo, hi, ref, count);
-        if (count == 0u) parents.v[ref] = node | (left ? 0u : kBvhParentRightBit);
+        if (kParentLinks && count == 0u) parents.v[ref] = node | (left ? 0u : kBvhParentRightBit);
         // (far end, (delta there + 1) | (height + 1) << 8): never 0, as height + 1 >= 1. Deltas stay
         // below 96 and heights below kMaxSteps + 2, so each fits its byte.
         uint farDelta = uint((left ? deltaLeft : deltaRight) + 1);  // + 1: -1 past either end

@@ -62,16 +62,18 @@ struct GpuBuild {
 };
 
 // One builder per option set, reused across scenes (its buffers grow): pipelines are built once.
-std::map<std::tuple<int, uint32_t, int, uint32_t, int>, std::unique_ptr<LbvhBuilder>>& builderCache() {
-    static std::map<std::tuple<int, uint32_t, int, uint32_t, int>, std::unique_ptr<LbvhBuilder>> cache;
+std::map<std::tuple<int, uint32_t, int, uint32_t, int, bool>, std::unique_ptr<LbvhBuilder>>& builderCache() {
+    static std::map<std::tuple<int, uint32_t, int, uint32_t, int, bool>, std::unique_ptr<LbvhBuilder>> cache;
     return cache;
 }
 
-GpuBuild buildOnGpu(Context& ctx, const Soup& s, const BuildOptions& options) {
+// Builds with parent links unless told otherwise (withParents = false): the checks below cover them.
+GpuBuild buildOnGpu(Context& ctx, const Soup& s, BuildOptions options, bool withParents = true) {
+    options.parentLinks = withParents;
     GpuSceneGeometry geometry = GpuSceneGeometry::upload(ctx, s.positions, s.triangles);
     auto& slot = builderCache()[{static_cast<int>(options.builder), options.mortonBits,
                                  static_cast<int>(options.centroid), options.maxLeafSize,
-                                 static_cast<int>(options.lattice)}];
+                                 static_cast<int>(options.lattice), options.parentLinks}];
     if (!slot) slot = std::make_unique<LbvhBuilder>(ctx, options);
     LbvhBuilder& builder = *slot;
     GpuProfiler profiler(ctx);
@@ -213,6 +215,38 @@ TEST_F(BvhBuildTest, BothBuildersMatchTheCpuTreeNodeForNode) {
                 }
             }
         }
+    }
+}
+
+TEST_F(BvhBuildTest, ParentLinksOnlyWhenAskedForAndTheTreeIsTheSame) {
+    for (uint32_t n : {2u, 257u, 100003u}) {
+        const Soup s = randomSoup(n, 500 + n);
+        for (BuildOptions options :
+             {BuildOptions{BuilderKind::Karras, 30}, BuildOptions{BuilderKind::Karras, 63},
+              BuildOptions{BuilderKind::SplitList, 30}, BuildOptions{BuilderKind::Ploc, 30},
+              BuildOptions{BuilderKind::Karras, 30, CentroidKind::BBox, 4}}) {
+            SCOPED_TRACE(std::to_string(n) + " triangles, " + toString(options.builder) + ", " +
+                         std::to_string(options.mortonBits) +
+                         " bits, leaves <= " + std::to_string(options.maxLeafSize));
+            GpuBuild with = buildOnGpu(ctx(), s, options, /* withParents = */ true);
+            GpuBuild without = buildOnGpu(ctx(), s, options, /* withParents = */ false);
+            ASSERT_EQ(with.bvh.parents.size(), with.bvh.nodes.size());
+            EXPECT_TRUE(without.bvh.parents.empty());
+            ASSERT_EQ(validateBvh(without.bvh, without.primBoxes), "");
+            with.bvh.parents.clear();
+            expectSameNodes(without.bvh, with.bvh, "without vs with parent links");
+            EXPECT_EQ(without.header.treeHeight, with.header.treeHeight);
+        }
+    }
+    GpuSceneGeometry geometry =
+        GpuSceneGeometry::upload(ctx(), randomSoup(100, 9).positions, randomSoup(100, 9).triangles);
+    for (bool parentLinks : {false, true}) {
+        LbvhBuilder builder(ctx(), BuildOptions{.parentLinks = parentLinks});
+        GpuProfiler profiler(ctx());
+        CommandRecorder rec(ctx(), &profiler);
+        builder.record(rec, geometry);
+        rec.submitAndWait();
+        EXPECT_EQ(builder.bvh().parents != 0, parentLinks);
     }
 }
 

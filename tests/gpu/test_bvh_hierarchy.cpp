@@ -35,8 +35,9 @@ protected:
     LbvhBuilder& builder(BuilderKind kind, uint32_t bits, bool nodesByAddress) {
         auto& slot = builders()[{static_cast<int>(kind), bits, nodesByAddress}];
         if (!slot)
-            slot = std::make_unique<LbvhBuilder>(ctx(), BuildOptions{kind, bits},
-                                                 LbvhBuilderTuning{nodesByAddress});
+            slot = std::make_unique<LbvhBuilder>(
+                ctx(), BuildOptions{.builder = kind, .mortonBits = bits, .parentLinks = true},
+                LbvhBuilderTuning{nodesByAddress});
         return *slot;
     }
 
