@@ -25,6 +25,7 @@
 // kSlotsThroughBinding).
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_shuffle : require
+#extension GL_EXT_control_flow_attributes : require
 #extension GL_EXT_shader_atomic_int64 : require
 #include "shared/bvh_build.h"
 #include "shared/bvh_node.h"
@@ -103,7 +104,10 @@ void writeChildSlot(Words64 slots, uint node, bool left, vec3 lo, vec3 hi, uint 
 void main() {
     uint k = linearInvocationIndex();
     uint n = pc.primCount;
-    if (k >= n || n < 2u) return;
+    uint lane = gl_SubgroupInvocationID;
+    if (k - lane >= n || n < 2u) return;  // whole subgroups; lanes past n stay for the shuffles
+    bool valid = k < n;
+    k = min(k, n - 1u);
     uint rootSplit = BvhBuildHeaderRef(pc.header).h.rootSplit;
     Words64 slots = Words64(pc.nodes);
     Uint64Array visits = Uint64Array(pc.visitWords);
@@ -112,9 +116,8 @@ void main() {
     // The leaf: its box and the deltas just outside its range [k, k].
     uint64_t code;
     uint prim = mortonLoadKeyAndPrimId(pc.keys, pc.primIds, k, code);
-    if (kMortonBits == 30u) UintArray(pc.primIds).v[k] = prim;  // the leaf order, for traversal
+    if (kMortonBits == 30u && valid) UintArray(pc.primIds).v[k] = prim;  // the leaf order, for traversal
     // The neighbours' codes from the neighbouring lanes; only the subgroup's end lanes load theirs.
-    uint lane = gl_SubgroupInvocationID;
     uint64_t codeLeft = packUint2x32(subgroupShuffle(unpackUint2x32(code), max(lane, 1u) - 1u));
     uint64_t codeRight = packUint2x32(subgroupShuffle(unpackUint2x32(code), min(lane + 1u, gl_SubgroupSize - 1u)));
     if (lane == 0u) codeLeft = mortonLoadKey(pc.keys, max(k, 1u) - 1u);
@@ -132,16 +135,16 @@ void main() {
     // Leaf pairs. When leaves k and k + 1 are the two children of node k (about 2 in 3 leaves of an LBVH)
     // and sit in one subgroup, the left one completes node k from its neighbour's registers: no visit
     // word, no sibling bound, no reread of the sibling's slot. Shuffles are vector permutes on llvmpipe,
-    // where the atomic and the reads it saves are loops over the lanes. Lanes past n have returned; their
-    // values are only read where k + 1 < n.
+    // where the atomic and the reads it saves are loops over the lanes. Lanes past n hold a copy of leaf
+    // n - 1 and no node (valid is false); their values are only read where k + 1 < n.
     bool leftChild = deltaRight > deltaLeft;
     bool nextLeft = subgroupShuffle(leftChild ? 1u : 0u, min(lane + 1u, gl_SubgroupSize - 1u)) != 0u;
     bool previousLeft = subgroupShuffle(leftChild ? 1u : 0u, max(lane, 1u) - 1u) != 0u;
     int nextDeltaRight = subgroupShuffle(deltaRight, min(lane + 1u, gl_SubgroupSize - 1u));
     vec3 nextLo = subgroupShuffle(lo, min(lane + 1u, gl_SubgroupSize - 1u));
     vec3 nextHi = subgroupShuffle(hi, min(lane + 1u, gl_SubgroupSize - 1u));
-    bool pairLeft = leftChild && !nextLeft && lane + 1u < gl_SubgroupSize && k + 1u < n;
-    bool pairRight = !leftChild && previousLeft && lane > 0u;
+    bool pairLeft = valid && leftChild && !nextLeft && lane + 1u < gl_SubgroupSize && k + 1u < n;
+    bool pairRight = valid && !leftChild && previousLeft && lane > 0u;
     if (pairLeft || pairRight) {
         uint node = bvhCanonicalId(pairLeft ? k : k - 1u, rootSplit);
         writeChildSlot(slots, node, pairLeft, lo, hi, k, 1u);
@@ -160,7 +163,68 @@ void main() {
             root = node == 0u;
         }
     }
-    bool climb = !pairRight && !root;
+    // Pairs of the nodes just formed. A head (a lane holding a node: a leaf, or the left leaf of a pair)
+    // that is a left child, and the next head when that one is a right child, are the two children of one
+    // node, so they complete it as the pairs did: each writes its own slot, the left one takes over. The
+    // next head is 1 or 2 lanes on (the size of this node), so both are shuffled in and one kept: shuffles
+    // whose source lane is known when llvmpipe compiles are vector permutes, a data-dependent source is a
+    // loop over the lanes. With uniform random codes this round completes another 1 inner node in 6 (the
+    // pairs 1 in 3); spheres-1M bvh/hierarchy x0.90-0.96 (both kernels in one process, builds interleaved).
+    // A third round (sources 1-4 lanes on, another 1 in 13) cost more than it saved: x1.06-1.12.
+    bool head = valid && !pairRight && !root;
+    {
+        uint size = r - l + 1u;  // 1 or 2
+        bool isLeft = deltaRight > deltaLeft;
+        uint info = (head && !isLeft ? 1u : 0u) | (height << 1);  // (a right-child head, its height)
+        uint nextInfo = 0u, nextR = 0u;
+        int nextDeltaRightOfNext = 0;
+        vec3 nextHeadLo = vec3(0.0), nextHeadHi = vec3(0.0);
+        [[unroll]] for (uint d = 1u; d <= 2u; ++d) {
+            uint source = min(lane + d, gl_SubgroupSize - 1u);
+            uint sourceInfo = subgroupShuffle(info, source);
+            uint sourceR = subgroupShuffle(r, source);
+            int sourceDeltaRight = subgroupShuffle(deltaRight, source);
+            vec3 sourceLo = subgroupShuffle(lo, source);
+            vec3 sourceHi = subgroupShuffle(hi, source);
+            bool pick = size == d;
+            nextInfo = pick ? sourceInfo : nextInfo;
+            nextR = pick ? sourceR : nextR;
+            nextDeltaRightOfNext = pick ? sourceDeltaRight : nextDeltaRightOfNext;
+            nextHeadLo = pick ? sourceLo : nextHeadLo;
+            nextHeadHi = pick ? sourceHi : nextHeadHi;
+        }
+        bool merge = head && isLeft && lane + size < gl_SubgroupSize && ((nextInfo & 1u) != 0u);
+        // A right-child head is taken when the head `size` lanes before it merges.
+        uint mergeSize = merge ? size : 0u;
+        bool taken = false;
+        [[unroll]] for (uint d = 1u; d <= 2u; ++d)
+            taken = taken || (lane >= d && subgroupShuffle(mergeSize, max(lane, d) - d) == d);
+        if (merge || taken) {
+            uint node = bvhCanonicalId(merge ? r : l - 1u, rootSplit);
+            writeChildSlot(slots, node, merge, lo, hi, ref, count);
+            if (kParentLinks && count == 0u) parents.v[ref] = node | (merge ? 0u : kBvhParentRightBit);
+        }
+        if (taken) head = false;
+        if (merge) {
+            uint node = bvhCanonicalId(r, rootSplit);
+            lo = min(lo, nextHeadLo);
+            hi = max(hi, nextHeadHi);
+            r = nextR;
+            deltaRight = nextDeltaRightOfNext;
+            height = 1u + max(height, nextInfo >> 1);
+            ref = node;
+            count = 0u;
+            if (kCollapse) {
+                UintArray(pc.keep).v[node] = node == 0u || r - l + 1u > pc.maxLeafSize ? 1u : 0u;
+                Words64(pc.ranges).v[node] = packUint2x32(uvec2(l, r));
+            }
+            if (node == 0u) {
+                root = true;
+                head = false;
+            }
+        }
+    }
+    bool climb = head;
 
     for (uint step = 0u; climb && step < kMaxSteps; ++step) {
         bool left = deltaRight > deltaLeft;  // the parent splits at r (we are its left child) or at l - 1
