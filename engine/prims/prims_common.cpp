@@ -53,13 +53,17 @@ SortShape sortShape(const Context& ctx) {
     // GPUs: 2048 keys per chunk, so the digit histogram is 1/8 of the keys and a 2^20-key sort still has
     // 512 independent subgroups; up to 8 chunks per workgroup keep shared memory at 8 KiB.
     // CPU devices (lavapipe runs each subgroup as one SIMD loop): 8192 keys per chunk, one per workgroup,
-    // measured 1.2-1.4x faster at 2^22 keys than 2048 x 8 (a smaller histogram to scan, fewer chunk setups).
+    // measured 1.2-1.4x faster at 2^22 keys than 2048 x 8 (a smaller histogram to scan, fewer chunk setups);
+    // larger host-counted sorts take chunks of up to 262144 keys, about 8 per host thread (RadixSort::
+    // chunkSizeFor): spheres-1M bvh/sort x0.77-0.83, where each chunk's 1024 counters cost 1/8 of its keys
+    // and each output line was written by several chunks (docs/prims.md).
     SortShape shape;
     shape.subgroupSize = ctx.subgroupSize();
     bool cpu = ctx.info().type == "CPU";
     shape.rows = std::max(1u, (cpu ? 8192u : 2048u) / shape.subgroupSize);
     shape.subgroups = cpu ? 1 : std::clamp(256u / shape.subgroupSize, 1u, 8u);
     shape.matchWithShuffles = shape.subgroupSize <= 16;
+    shape.adaptiveChunks = cpu;
     return shape;
 }
 

@@ -84,6 +84,7 @@ struct SortShape {
     uint32_t subgroups = 8;
     uint32_t rows = 64;
     bool matchWithShuffles = false;
+    bool adaptiveChunks = false;  // larger chunks for larger host-counted sorts (RadixSort::chunkSizeFor)
     uint32_t workgroupSize() const { return subgroupSize * subgroups; }
     uint32_t chunkSize() const { return subgroupSize * rows; }
 };

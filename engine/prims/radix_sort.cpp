@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 #include "engine/vk/command_recorder.h"
 #include "engine/vk/context.h"
@@ -31,6 +32,7 @@ RadixSort::RadixSort(const Context& ctx, const RadixSortOptions& options)
                                    " is not a multiple of the subgroup size " +
                                    std::to_string(shape_.subgroupSize));
         shape_.rows = options.chunkKeys / shape_.subgroupSize;
+        shape_.adaptiveChunks = false;
     }
     if (options.subgroupsPerWorkgroup != 0) {
         if (options.subgroupsPerWorkgroup > 8)
@@ -54,7 +56,7 @@ RadixSort::RadixSort(const Context& ctx, const RadixSortOptions& options)
         ctx, PipelineDesc{"prims/radix_setup", ctx.subgroupSize(), sizeof(gpu::RadixSetupPush), {buckets()}});
     dispatchArgs_ = Buffer(ctx, 16, MemoryUsage::DeviceLocal, "prims/radix-dispatch-args");
     for (uint32_t words = 1; words <= 2; ++words) {
-        std::vector<uint32_t> spec = {shape_.rows, words, shape_.matchWithShuffles ? 1u : 0u};
+        std::vector<uint32_t> spec = {words, shape_.matchWithShuffles ? 1u : 0u};
         std::vector<uint32_t> histogramSpec = spec;
         histogramSpec.push_back(digitBits_);
         histogram_[words - 1] =
@@ -69,6 +71,19 @@ RadixSort::RadixSort(const Context& ctx, const RadixSortOptions& options)
                 PipelineDesc{"prims/radix_scatter", shape_.workgroupSize(), sizeof(gpu::RadixPush), scatterSpec});
         }
     }
+}
+
+uint32_t RadixSort::chunkSizeFor(ElementCount count) const {
+    const uint32_t smallest = shape_.chunkSize();
+    if (!shape_.adaptiveChunks || count.onDevice()) return smallest;
+    // About 8 chunks per host thread that the CPU device can run work-groups on, in whole multiples of the
+    // smallest chunk, at most kMaxChunkRows rows (lavapipe's loop limit).
+    const uint64_t threads = std::max(1u, std::thread::hardware_concurrency());
+    const uint64_t wanted = (uint64_t{count.host} + 8 * threads - 1) / (8 * threads);
+    const uint64_t largest = uint64_t{kMaxChunkRows} * shape_.subgroupSize;
+    const uint64_t multiple = (wanted + smallest - 1) / smallest * smallest;
+    return static_cast<uint32_t>(
+        std::clamp<uint64_t>(multiple, smallest, std::max<uint64_t>(smallest, largest)));
 }
 
 VkDeviceSize RadixSort::scratchBytes(uint32_t maxCount) const {
@@ -100,7 +115,8 @@ RadixSortResult RadixSort::record(CommandRecorder& rec, const RadixSortBuffers& 
     RadixSortResult result{alternate ? buffers.keysAlt : buffers.keys,
                            alternate ? buffers.valuesAlt : buffers.values, alternate};
     auto scope = rec.scope("sort");
-    const uint32_t maxChunks = chunksFor(n, shape_.chunkSize());
+    const uint32_t chunk = chunkSizeFor(count);
+    const uint32_t maxChunks = chunksFor(n, chunk);
     if (passes == 0 || maxChunks == 0) {
         rec.barrier();
         return result;
@@ -114,11 +130,14 @@ RadixSortResult RadixSort::record(CommandRecorder& rec, const RadixSortBuffers& 
     DeviceSpan scanScratch = scratch.subspan(scanOffset, scratch.sizeBytes - scanOffset);
 
     // The histogram scan needs its own length: known here for a host count, computed on the GPU otherwise.
-    ElementCount scanCount =
-        ElementCount::fromHost(chunksFor(count.host, shape_.chunkSize()) * buckets());
+    ElementCount scanCount = ElementCount::fromHost(chunksFor(count.host, chunk) * buckets());
     if (count.onDevice()) {
-        gpu::RadixSetupPush setup{count.device,      histogramCount.address, dispatchArgs_.address(),
-                                  count.max,         shape_.chunkSize(),     shape_.subgroups,
+        gpu::RadixSetupPush setup{count.device,
+                                  histogramCount.address,
+                                  dispatchArgs_.address(),
+                                  count.max,
+                                  chunk,
+                                  shape_.subgroups,
                                   rec.context().info().maxComputeWorkGroupCountX};
         rec.bind(setup_);
         rec.push(setup);
@@ -150,6 +169,7 @@ RadixSortResult RadixSort::record(CommandRecorder& rec, const RadixSortBuffers& 
         push.maxCount = count.max;
         push.shift = pass * digitBits_;
         push.digitBits = std::min(digitBits_, keyBits - pass * digitBits_);
+        push.chunkRows = chunk / shape_.subgroupSize;
         {
             auto stage = rec.scope("histogram");
             rec.bind(histogramPipeline);

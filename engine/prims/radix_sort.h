@@ -64,8 +64,14 @@ public:
 
     // Scratch for up to maxCount pairs: the digit histograms (about maxCount / 8 uint32) and their scan.
     VkDeviceSize scratchBytes(uint32_t maxCount) const;
-    // Keys per chunk (one subgroup's share of a pass): the histogram holds 2^digitBits counters per chunk.
+    // Keys per chunk (one subgroup's share of a pass) for a sort of count keys: the histogram holds
+    // 2^digitBits counters per chunk. chunkSize() is the smallest, used for device counts and small sorts;
+    // on CPU devices a large sort takes larger chunks, about 8 per host thread (chunkKeys fixes the size).
     uint32_t chunkSize() const { return shape_.chunkSize(); }
+    uint32_t chunkSizeFor(ElementCount count) const;
+    // The largest chunk, in rows: a subgroup walks its chunk in one loop, and llvmpipe ends every loop of
+    // an 8-lane group after 65535 iterations in all.
+    static constexpr uint32_t kMaxChunkRows = 32768;
     bool ranksWithShuffles() const { return shape_.matchWithShuffles; }
 
     // Sorts count pairs by key bits [0, keyBits) (1..32 for Bits32, 1..64 for Bits64; 0 leaves the input as

@@ -1,7 +1,7 @@
 #version 460
 // Upsweep of one LSD radix-sort pass (reduce-then-scan: Merrill & Grimshaw, "High Performance and Scalable
 // Radix Sorting", 2011, sec. 4; no work-group ever waits for another, as lavapipe requires).
-// The unit of work is a chunk: kRows rows of kSubgroupSize consecutive keys owned by one subgroup, so a
+// The unit of work is a chunk: pc.chunkRows rows of kSubgroupSize consecutive keys owned by one subgroup, so a
 // subgroup never synchronizes with the others in its workgroup (kSubgroups independent chunks share a
 // dispatch). Each subgroup counts its chunk's digits with shared-memory atomics in its own 256 counters.
 // Contract: reads keysIn[0 .. n); writes histogram[d * chunkCount + c] for every digit d and chunk c.
@@ -10,10 +10,9 @@
 #include "lib/common.glsl"
 #include "lib/prims_count.glsl"
 
-layout(constant_id = 2) const uint kRows = 64;
-layout(constant_id = 3) const uint kKeyWords = 1;
-// 4: the scatter's ranking choice, unused here; 5: the digit width (RadixSortOptions::digitBits).
-layout(constant_id = 5) const uint kDigitBits = 8;
+layout(constant_id = 2) const uint kKeyWords = 1;
+// 3: the scatter's ranking choice, unused here; 4: the digit width (RadixSortOptions::digitBits).
+layout(constant_id = 4) const uint kDigitBits = 8;
 const uint kBuckets = 1u << kDigitBits;  // a multiple of the subgroup size (RadixSort checks)
 layout(push_constant, scalar) uniform Push { RadixPush pc; };
 
@@ -23,7 +22,7 @@ const uint kSubgroups = kWorkgroupSize / kSubgroupSize;
 shared uint sCounts[kSubgroups * kBuckets];
 
 void main() {
-    const uint chunkSize = kRows * kSubgroupSize;
+    uint chunkSize = pc.chunkRows * kSubgroupSize;
     uint n = primCount(pc.countAddress, pc.hostCount, pc.maxCount);
     uint chunkCount = divCeil(n, chunkSize);
     uint chunk = linearGroupIndex() * kSubgroups + gl_SubgroupID;

@@ -24,13 +24,12 @@
 #include "lib/common.glsl"
 #include "lib/prims_count.glsl"
 
-layout(constant_id = 2) const uint kRows = 64;
-layout(constant_id = 3) const uint kKeyWords = 1;
-layout(constant_id = 4) const uint kMatchWithShuffles = 0;
+layout(constant_id = 2) const uint kKeyWords = 1;
+layout(constant_id = 3) const uint kMatchWithShuffles = 0;
 // 0: keys only (RadixSortBuffers without values), for keys that carry their payload in their high bits.
-layout(constant_id = 5) const uint kHasValues = 1;
+layout(constant_id = 4) const uint kHasValues = 1;
 // The digit width (RadixSortOptions::digitBits): 1 << kDigitBits buckets, a multiple of the subgroup size.
-layout(constant_id = 6) const uint kDigitBits = 8;
+layout(constant_id = 5) const uint kDigitBits = 8;
 const uint kBuckets = 1u << kDigitBits;
 layout(push_constant, scalar) uniform Push { RadixPush pc; };
 
@@ -67,7 +66,7 @@ void matchDigit(uint digit, bool valid, out uint rank, out uint count) {
 }
 
 void main() {
-    const uint chunkSize = kRows * kSubgroupSize;
+    uint chunkSize = pc.chunkRows * kSubgroupSize;
     uint n = primCount(pc.countAddress, pc.hostCount, pc.maxCount);
     uint chunkCount = divCeil(n, chunkSize);
     uint chunk = linearGroupIndex() * kSubgroups + gl_SubgroupID;

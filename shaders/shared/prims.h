@@ -85,6 +85,8 @@ struct RadixPush {
     uint maxCount;
     uint shift;      // lowest key bit of this pass's digit, a multiple of the digit width
     uint digitBits;  // 1..digit width: fewer on the last pass of a keyBits that is not a multiple of it
+    uint chunkRows;  // rows of subgroupSize keys per chunk (RadixSort::chunkSizeFor)
+    uint pad0;
 };
 
 // prims/radix_setup: for a device count, writes ceil(min(count, maxCount) / chunkSize) * buckets, the
@@ -128,7 +130,7 @@ static_assert(sizeof(rt::gpu::RadixSetupPush) == 40);
 static_assert(sizeof(rt::gpu::SegScanPush) == 56);
 static_assert(sizeof(rt::gpu::RunHeadsPush) == 32);
 static_assert(sizeof(rt::gpu::CompactPush) == 56);
-static_assert(sizeof(rt::gpu::RadixPush) == 64);
+static_assert(sizeof(rt::gpu::RadixPush) == 72);
 static_assert(sizeof(rt::gpu::CopyPush) == 24);
 #endif
 #endif

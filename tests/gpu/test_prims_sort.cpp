@@ -392,6 +392,38 @@ TEST_F(PrimsSortTest, EveryRankingAndShape) {
     }
 }
 
+// On CPU devices a large host-counted sort takes larger chunks (RadixSort::chunkSizeFor): sizes that pick
+// different chunks, one that is an exact multiple of its chunk, and the fixed and device-count cases.
+TEST_F(PrimsSortTest, LargeSortsTakeLargerChunks) {
+    RadixSort sort(ctx());
+    const uint32_t smallest = sort.chunkSize();
+    const uint32_t largest = RadixSort::kMaxChunkRows * ctx().subgroupSize();
+    std::vector<std::unique_ptr<SortCase>> cases;
+    CommandRecorder rec(ctx());
+    uint32_t seed = 1200;
+    std::vector<uint32_t> chunks;
+    for (uint32_t n : {300007u, (1u << 20) + 5}) {
+        uint32_t chunk = sort.chunkSizeFor(ElementCount::fromHost(n));
+        EXPECT_EQ(chunk % smallest, 0u) << n;
+        EXPECT_GE(chunk, smallest) << n;
+        EXPECT_LE(chunk, std::max(smallest, largest)) << n;
+        if (ctx().info().type == "CPU") EXPECT_GT(chunk, smallest) << n;
+        chunks.push_back(chunk);
+        uint32_t multiple = n / chunk * chunk;
+        for (uint32_t m : {n, multiple}) {
+            cases.push_back(prepare(sort, rec, m, KeyWidth::Bits64, 40, Distribution::Random, true, seed++));
+            cases.push_back(
+                prepare(sort, rec, m, KeyWidth::Bits32, 32, Distribution::FewDistinct, false, seed++));
+        }
+    }
+    if (ctx().info().type == "CPU") EXPECT_GT(chunks[1], chunks[0]);
+    EXPECT_EQ(sort.chunkSizeFor(ElementCount::fromDevice(0x1000, 1u << 20)), smallest);
+    RadixSort fixed(ctx(), {RadixRanking::Auto, 2 * smallest, 0});
+    EXPECT_EQ(fixed.chunkSizeFor(ElementCount::fromHost(1u << 22)), 2 * smallest);
+    rec.submitAndWait();
+    for (const auto& c : cases) check(*c);
+}
+
 TEST_F(PrimsSortTest, RejectsBadOptionsAndSpans) {
     uint32_t sg = ctx().subgroupSize();
     EXPECT_THROW(RadixSort(ctx(), {RadixRanking::Auto, sg + 1, 0}), std::logic_error);
