@@ -16,6 +16,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -280,27 +281,38 @@ private:
             {"cpu-sah/" + s.name + "/sah", n, "SAH", cpuSahCost, "embree-medium", mediumSah, ""});
 
         GpuSceneGeometry geometry = GpuSceneGeometry::upload(ctx_, s.positions, s.triangles);
-        // karras30-box: the seed's box-shaped lattice, to show what cubic cells buy.
-        std::vector<BuildOptions> configs = {{BuilderKind::Karras, 30},
-                                             {BuilderKind::Karras, 63},
-                                             {BuilderKind::Karras, 30, CentroidKind::Barycenter},
-                                             {BuilderKind::Karras, 30, CentroidKind::BBox, 1, MortonLattice::Box},
-                                             {BuilderKind::SplitList, 30},
-                                             {BuilderKind::SplitList, 63},
-                                             {BuilderKind::Ploc, 30}};
+        std::optional<GpuSceneGeometry> boxGeometry;  // made when a from-boxes configuration runs
+        // karras30-box: the seed's box-shaped lattice, to show what cubic cells buy. karras30-from-boxes:
+        // built from the same primitive boxes Embree's rtcBuildBVH is given (GpuSceneGeometry::fromBoxes),
+        // so the build gathers no vertices, as Embree's does not; the others build from the triangles.
+        struct Config {
+            BuildOptions options;
+            bool fromBoxes = false;
+        };
+        std::vector<Config> configs = {{{BuilderKind::Karras, 30}},
+                                       {{BuilderKind::Karras, 30}, true},
+                                       {{BuilderKind::Karras, 63}},
+                                       {{BuilderKind::Karras, 30, CentroidKind::Barycenter}},
+                                       {{BuilderKind::Karras, 30, CentroidKind::BBox, 1, MortonLattice::Box}},
+                                       {{BuilderKind::SplitList, 30}},
+                                       {{BuilderKind::SplitList, 63}},
+                                       {{BuilderKind::Ploc, 30}}};
         // RENDERTOOL_BENCH_BVH_CONFIGS=karras30,split30 limits the GPU builds to those configurations.
         const char* only = std::getenv("RENDERTOOL_BENCH_BVH_CONFIGS");
         std::string wanted = ",";  // appended piecewise: GCC 12 warns (-Wrestrict) on "," + s + ","
         if (only) wanted.append(only).append(",");
-        for (const BuildOptions& o : configs) {
-            std::string name = configName(o) + "/" + s.name;
+        for (const Config& config : configs) {
+            const BuildOptions& o = config.options;
+            const std::string configLabel = configName(o) + (config.fromBoxes ? "-from-boxes" : "");
+            std::string name = configLabel + "/" + s.name;
             std::string needle = ",";
-            needle.append(configName(o)).append(",");
+            needle.append(configLabel).append(",");
             if (only && wanted.find(needle) == std::string::npos) continue;
             if (options_.quick && o.builder == BuilderKind::SplitList && o.mortonBits == 63) continue;
             GpuResult g;
             try {
-                g = buildGpu(ctx_, geometry, o, options_);
+                if (config.fromBoxes && !boxGeometry) boxGeometry = GpuSceneGeometry::fromBoxes(ctx_, boxes);
+                g = buildGpu(ctx_, config.fromBoxes ? *boxGeometry : geometry, o, options_);
             } catch (const std::runtime_error& e) {
                 // The split list's marker list can outgrow the device (its bytes grow with 3k n).
                 std::fprintf(stderr, "rendertool-bench: %s skipped: %s\n", name.c_str(), e.what());

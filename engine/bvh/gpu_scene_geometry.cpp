@@ -60,6 +60,28 @@ GpuSceneGeometry GpuSceneGeometry::upload(const Context& ctx, std::span<const gl
     return g;
 }
 
+GpuSceneGeometry GpuSceneGeometry::fromBoxes(const Context& ctx, std::span<const Aabb> boxes) {
+    std::vector<glm::vec3> corners;
+    std::vector<glm::uvec3> triangles;
+    corners.reserve(2 * boxes.size());
+    triangles.reserve(boxes.size());
+    for (size_t i = 0; i < boxes.size(); ++i) {
+        const Aabb& b = boxes[i];
+        bool finite = !glm::any(glm::isnan(b.lo)) && !glm::any(glm::isinf(b.lo)) &&
+                      !glm::any(glm::isnan(b.hi)) && !glm::any(glm::isinf(b.hi));
+        if (!finite || glm::any(glm::greaterThan(b.lo, b.hi)))
+            throw std::invalid_argument("scene geometry: box " + std::to_string(i) +
+                                        " is not a finite box with lo <= hi");
+        corners.push_back(b.lo);
+        corners.push_back(b.hi);
+        uint32_t first = static_cast<uint32_t>(2 * i);
+        triangles.emplace_back(first, first + 1, first);
+    }
+    GpuSceneGeometry g = upload(ctx, corners, triangles);
+    g.boxPairs = true;
+    return g;
+}
+
 GpuSceneGeometry GpuSceneGeometry::upload(const Context& ctx, const scene::Scene& scene) {
     return upload(ctx, scene.positions, scene.triangles);
 }

@@ -9,6 +9,7 @@
 #include <span>
 #include <vector>
 
+#include "engine/bvh/bvh_host.h"
 #include "engine/vk/buffer.h"
 #include "engine/vk/descriptors.h"
 
@@ -32,9 +33,16 @@ struct GpuSceneGeometry {
     // Every vertex is a corner of some triangle (true for loaded scenes, which compact their vertices): the
     // scene box is then the vertices' box, which bvh/bounds reduces more cheaply.
     bool everyVertexUsed = false;
+    // Made by fromBoxes: triangle t is (2t, 2t + 1, 2t), its box's two corners (lib/geometry_texels.glsl).
+    bool boxPairs = false;
 
     static GpuSceneGeometry upload(const Context& ctx, std::span<const glm::vec3> positions,
                                    std::span<const glm::uvec3> triangles);
+    // Primitive boxes as geometry, what Embree's rtcBuildBVH builds from: box t becomes the degenerate
+    // triangle of its low and high corners, whose box it is exactly, so every builder and traversal takes
+    // it as it is; the karras passes read the corners without the triangle texels. Throws
+    // std::invalid_argument for a box with lo > hi on some axis or a non-finite corner.
+    static GpuSceneGeometry fromBoxes(const Context& ctx, std::span<const Aabb> boxes);
     static GpuSceneGeometry upload(const Context& ctx, const scene::Scene& scene);
 };
 

@@ -51,7 +51,7 @@ struct LbvhBuilder::Impl {
         } else {
             root.emplace(c, o.mortonBits);
             bottomUp.emplace(c, o.mortonBits, /* collapse = */ o.maxLeafSize > 1,
-                             /* slotsThroughBinding = */ true, writesParents(o));
+                             /* slotsThroughBinding = */ true, writesParents(o), /* boxPairs = */ false);
         }
         if (o.maxLeafSize > 1) {
             scan.emplace(c);
@@ -169,16 +169,27 @@ void LbvhBuilder::reserve(uint32_t triangleCount) {
             !tuning_.nodesByAddress && LbvhBottomUpPass::fitsOneBinding(ctx, tree.sizeBytes());
         if (throughBinding != m.bottomUp->slotsThroughBinding())
             m.bottomUp.emplace(ctx, options_.mortonBits, options_.maxLeafSize > 1, throughBinding,
-                               writesParents(options_));
+                               writesParents(options_), m.bottomUp->boxPairs());
         m.slotSet = m.bottomUp->makeSlotSet(ctx, tree);
     }
     m.capacity = static_cast<uint32_t>(n);
     m.reserved = true;
 }
 
+void LbvhBuilder::matchGeometry(const GpuSceneGeometry& geometry) {
+    Impl& m = *impl_;
+    // Box-pair geometry gets the pipelines that skip its triangle texels (made on first use).
+    if (m.morton.boxPairs() != geometry.boxPairs)
+        m.morton = MortonCodesPass(m.ctx, options_.mortonBits, geometry.boxPairs);
+    if (m.bottomUp && m.bottomUp->boxPairs() != geometry.boxPairs)
+        m.bottomUp.emplace(m.ctx, options_.mortonBits, options_.maxLeafSize > 1,
+                           m.bottomUp->slotsThroughBinding(), writesParents(options_), geometry.boxPairs);
+}
+
 void LbvhBuilder::record(CommandRecorder& rec, const GpuSceneGeometry& geometry) {
     const uint32_t n = geometry.triangleCount;
     reserve(n);
+    matchGeometry(geometry);
     Impl& m = *impl_;
     m.triangleCount = n;
     const VkDescriptorSet texels = geometry.texels.set();
@@ -232,6 +243,7 @@ void LbvhBuilder::recordFromSortedCodes(CommandRecorder& rec, const GpuSceneGeom
     if (geometry.triangleCount < triangleCount)
         throw std::logic_error("LbvhBuilder::recordFromSortedCodes: the geometry has fewer triangles");
     m.triangleCount = triangleCount;
+    matchGeometry(geometry);
     auto bvhScope = rec.scope("bvh");
     recordTree(rec, geometry.texels.set(), triangleCount);
 }

@@ -95,6 +95,7 @@ public:
 
 private:
     // bvh/hierarchy, bvh/layout, bvh/boxes and (maxLeafSize > 1) bvh/collapse.
+    void matchGeometry(const GpuSceneGeometry& geometry);
     void recordTree(CommandRecorder& rec, VkDescriptorSet geometry, uint32_t triangleCount);
 
     struct Impl;

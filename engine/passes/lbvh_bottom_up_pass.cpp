@@ -22,15 +22,16 @@ std::vector<BindingDesc> slotBindings() {
 }  // namespace
 
 LbvhBottomUpPass::LbvhBottomUpPass(const Context& ctx, uint32_t mortonBits, bool collapse,
-                                   bool slotsThroughBinding, bool parentLinks)
+                                   bool slotsThroughBinding, bool parentLinks, bool boxPairs)
     : geometryLayout_(ctx, geometryTexelBindings(), "lbvh_bottom_up_pass/geometry-layout"),
       slotLayout_(ctx, slotBindings(), "lbvh_bottom_up_pass/slot-layout"),
       slotsThroughBinding_(slotsThroughBinding),
+      boxPairs_(boxPairs),
       pipeline_(ctx, PipelineDesc{"bvh/lbvh_bottom_up",
                                   gpu::kBvhWorkgroupSize,
                                   sizeof(gpu::BvhBottomUpPush),
                                   {mortonBits, divergentBarriers(ctx), collapse ? 1u : 0u,
-                                   slotsThroughBinding ? 1u : 0u, parentLinks ? 1u : 0u},
+                                   slotsThroughBinding ? 1u : 0u, parentLinks ? 1u : 0u, boxPairs ? 1u : 0u},
                                   {geometryLayout_.layout(), slotLayout_.layout()}}) {}
 
 bool LbvhBottomUpPass::fitsOneBinding(const Context& ctx, VkDeviceSize nodeBytes) {

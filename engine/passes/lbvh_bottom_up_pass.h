@@ -18,8 +18,10 @@ public:
     // slotsThroughBinding: write and read the child slots through a storage-buffer binding of the whole
     // node array (one 32-byte access per slot; see the shader) instead of its device address.
     // parentLinks: write parents[] (BuildOptions::parentLinks; collapse needs them too).
+    // boxPairs: the geometry is GpuSceneGeometry::fromBoxes's (read without the triangle texels).
     LbvhBottomUpPass(const Context& ctx, uint32_t mortonBits, bool collapse, bool slotsThroughBinding,
-                     bool parentLinks);
+                     bool parentLinks, bool boxPairs);
+    bool boxPairs() const { return boxPairs_; }
     // Whether a node array of this size fits one storage-buffer binding.
     static bool fitsOneBinding(const Context& ctx, VkDeviceSize nodeBytes);
     bool slotsThroughBinding() const { return slotsThroughBinding_; }
@@ -36,6 +38,7 @@ private:
     BindingSet geometryLayout_;  // only its layout: any GpuSceneGeometry::texels set matches it
     BindingSet slotLayout_;      // likewise, for makeSlotSet's sets
     bool slotsThroughBinding_;
+    bool boxPairs_;
     ComputePipeline pipeline_;
 };
 

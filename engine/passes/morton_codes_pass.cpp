@@ -5,12 +5,14 @@
 
 namespace rt {
 
-MortonCodesPass::MortonCodesPass(const Context& ctx, uint32_t mortonBits)
+MortonCodesPass::MortonCodesPass(const Context& ctx, uint32_t mortonBits, bool boxPairs)
     : geometryLayout_(ctx, geometryTexelBindings(), "morton_codes_pass/geometry-layout"),
-      pipeline_(ctx,
-                PipelineDesc{
-                    "bvh/morton_codes", gpu::kBvhWorkgroupSize, sizeof(gpu::BvhMortonPush), {mortonBits},
-                    {geometryLayout_.layout()}}) {}
+      boxPairs_(boxPairs),
+      pipeline_(ctx, PipelineDesc{"bvh/morton_codes",
+                                  gpu::kBvhWorkgroupSize,
+                                  sizeof(gpu::BvhMortonPush),
+                                  {mortonBits, boxPairs ? 1u : 0u},
+                                  {geometryLayout_.layout()}}) {}
 
 void MortonCodesPass::record(CommandRecorder& rec, const gpu::BvhMortonPush& push, VkDescriptorSet geometry) const {
     rec.bind(pipeline_);

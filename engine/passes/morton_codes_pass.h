@@ -13,7 +13,9 @@ class Context;
 
 class MortonCodesPass {
 public:
-    MortonCodesPass(const Context& ctx, uint32_t mortonBits);
+    // boxPairs: the geometry is GpuSceneGeometry::fromBoxes's (read without the triangle texels).
+    MortonCodesPass(const Context& ctx, uint32_t mortonBits, bool boxPairs = false);
+    bool boxPairs() const { return boxPairs_; }
     // Binds, pushes and dispatches one thread per triangle; the caller owns the buffers, the barriers and the
     // timing scope.
     // `geometry` is a GpuSceneGeometry::texels set (engine/bvh/gpu_scene_geometry.h).
@@ -21,6 +23,7 @@ public:
 
 private:
     BindingSet geometryLayout_;  // only its layout: any GpuSceneGeometry::texels set matches it
+    bool boxPairs_;
     ComputePipeline pipeline_;
 };
 

@@ -31,6 +31,7 @@
 #include "shared/bvh_node.h"
 #include "lib/common.glsl"
 #include "lib/morton.glsl"
+#define RT_GEOMETRY_BOX_PAIRS_ID 7  // specialization constant 7: GpuSceneGeometry::boxPairs
 #include "lib/geometry_texels.glsl"
 
 layout(push_constant, scalar) uniform Push { BvhBottomUpPush pc; };

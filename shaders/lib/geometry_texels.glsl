@@ -9,10 +9,30 @@
 layout(set = 0, binding = 0) uniform samplerBuffer geometryPositions;
 layout(set = 0, binding = 1) uniform usamplerBuffer geometryTriangles;
 
-uvec3 geometryTriangle(uint t) { return texelFetch(geometryTriangles, int(t)).xyz; }
+// Box-pair geometry (GpuSceneGeometry::fromBoxes, a build from primitive boxes): primitive t is the
+// degenerate triangle (2t, 2t + 1, 2t), whose vertices are its box's low and high corners and whose box is
+// that box. A pass that defines RT_GEOMETRY_BOX_PAIRS_ID before including this file gets a specialization
+// constant of that id; set for such geometry, the pass reads the two corners without the triangle texel
+// (one dependent gather fewer), with the same results as through it.
+#ifdef RT_GEOMETRY_BOX_PAIRS_ID
+layout(constant_id = RT_GEOMETRY_BOX_PAIRS_ID) const bool kGeometryBoxPairs = false;
+#else
+const bool kGeometryBoxPairs = false;
+#endif
+
+uvec3 geometryTriangle(uint t) {
+    if (kGeometryBoxPairs) return uvec3(2u * t, 2u * t + 1u, 2u * t);
+    return texelFetch(geometryTriangles, int(t)).xyz;
+}
 vec3 geometryVertex(uint v) { return texelFetch(geometryPositions, int(v)).xyz; }
 
 void geometryTriangleVertices(uint t, out vec3 a, out vec3 b, out vec3 c) {
+    if (kGeometryBoxPairs) {
+        a = geometryVertex(2u * t);
+        b = geometryVertex(2u * t + 1u);
+        c = a;
+        return;
+    }
     uvec3 tri = geometryTriangle(t);
     a = geometryVertex(tri.x);
     b = geometryVertex(tri.y);

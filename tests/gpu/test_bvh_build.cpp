@@ -250,6 +250,55 @@ TEST_F(BvhBuildTest, ParentLinksOnlyWhenAskedForAndTheTreeIsTheSame) {
     }
 }
 
+// GpuSceneGeometry::fromBoxes: the karras passes read each box's corners without the triangle texels; the
+// tree must be the one the same corners give as plain triangles, and with box centres the one the
+// original triangles give.
+TEST_F(BvhBuildTest, BoxGeometryBuildsTheTreeOfItsBoxes) {
+    for (uint32_t n : {2u, 3u, 257u, 100003u}) {
+        const Soup s = randomSoup(n, 700 + n);
+        const std::vector<Aabb> boxes = triangleBoxes(s.positions, s.triangles);
+        Soup corners;
+        for (uint32_t i = 0; i < n; ++i) {
+            corners.positions.push_back(boxes[i].lo);
+            corners.positions.push_back(boxes[i].hi);
+            corners.triangles.push_back({2 * i, 2 * i + 1, 2 * i});
+        }
+        GpuSceneGeometry geometry = GpuSceneGeometry::fromBoxes(ctx(), boxes);
+        ASSERT_TRUE(geometry.boxPairs);
+        for (uint32_t bits : {30u, 63u}) {
+            for (CentroidKind centroid : {CentroidKind::BBox, CentroidKind::Barycenter}) {
+                SCOPED_TRACE(std::to_string(n) + " boxes, " + std::to_string(bits) + " bits, " +
+                             (centroid == CentroidKind::BBox ? "box centres" : "barycentres"));
+                BuildOptions options{BuilderKind::Karras, bits, centroid};
+                options.parentLinks = true;
+                LbvhBuilder builder(ctx(), options);
+                GpuProfiler profiler(ctx());
+                CommandRecorder rec(ctx(), &profiler);
+                builder.record(rec, geometry);
+                rec.submitAndWait();
+                BvhHost fromBoxes = builder.download();
+                ASSERT_EQ(validateBvh(fromBoxes, boxes), "");
+                expectSameNodes(fromBoxes, buildOnGpu(ctx(), corners, options).bvh,
+                                "vs the corners as triangles");
+                if (centroid == CentroidKind::BBox)
+                    expectSameNodes(fromBoxes, buildOnGpu(ctx(), s, options).bvh, "vs the triangles");
+            }
+        }
+        for (BuilderKind other : {BuilderKind::SplitList, BuilderKind::Ploc}) {
+            LbvhBuilder builder(ctx(), BuildOptions{other, 30});
+            GpuProfiler profiler(ctx());
+            CommandRecorder rec(ctx(), &profiler);
+            builder.record(rec, geometry);
+            rec.submitAndWait();
+            EXPECT_EQ(validateBvh(builder.download(), boxes), "") << toString(other);
+        }
+    }
+    std::vector<Aabb> inverted{Aabb{glm::vec3(1.0f), glm::vec3(0.0f)}};
+    EXPECT_THROW(GpuSceneGeometry::fromBoxes(ctx(), inverted), std::invalid_argument);
+    std::vector<Aabb> nan{Aabb{glm::vec3(0.0f), glm::vec3(std::nanf(""), 1.0f, 1.0f)}};
+    EXPECT_THROW(GpuSceneGeometry::fromBoxes(ctx(), nan), std::invalid_argument);
+}
+
 TEST_F(BvhBuildTest, DegenerateScenes) {
     Soup one = randomSoup(1, 7);
     Soup point;  // every centre at one point: all codes equal
