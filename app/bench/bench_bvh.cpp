@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -196,6 +197,36 @@ EmbreeResult buildEmbree(RTCDevice device, const std::vector<Aabb>& boxes, RTCBu
     return result;
 }
 
+// Embree building its own BVH from the triangles: rtcCommitScene of one triangle mesh at `quality`, a fresh
+// scene per run (made untimed). LOW is its Morton builder, MEDIUM (the scenes' default) binned SAH; either
+// makes Embree's native wide BVH with multi-triangle leaves, so it is a reference for the renderer's path
+// (triangles in, a traversable tree out) rather than the same tree.
+double embreeSceneBuildMs(RTCDevice device, const BenchScene& s, RTCBuildQuality quality,
+                          const BenchOptions& options) {
+    // Embree reads float3 vertices with 16-byte loads: one float of padding past the last.
+    std::vector<float> vertices(3 * s.positions.size() + 1, 0.0f);
+    std::memcpy(vertices.data(), s.positions.data(), s.positions.size() * sizeof(glm::vec3));
+    return medianMs(options.warmup, options.timedRuns(), [&] {
+        RTCScene scene = rtcNewScene(device);
+        rtcSetSceneBuildQuality(scene, quality);
+        RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+        rtcSetGeometryBuildQuality(geom, quality);
+        rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, vertices.data(), 0,
+                                   sizeof(glm::vec3), s.positions.size());
+        rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, s.triangles.data(), 0,
+                                   sizeof(glm::uvec3), s.triangles.size());
+        rtcCommitGeometry(geom);
+        rtcAttachGeometry(scene, geom);
+        rtcReleaseGeometry(geom);
+        double ms = wallMs([&] { rtcCommitScene(scene); });
+        RTCError error = rtcGetDeviceError(device);
+        rtcReleaseScene(scene);
+        if (error != RTC_ERROR_NONE)
+            throw std::runtime_error("rtcCommitScene failed: Embree error " + std::to_string(error));
+        return ms;
+    });
+}
+
 // ---- the GPU builds ----
 
 struct GpuResult {
@@ -276,6 +307,12 @@ private:
         reporter_.report(
             {"embree-medium/" + s.name, n, "Mtris/s", n / (medium.buildMs * 1e3), "", 0, "binned SAH"});
         reporter_.report({"cpu-sah/" + s.name, n, "Mtris/s", n / (cpuSahMs * 1e3), "", 0, "1 thread"});
+        const double sceneLowMs = embreeSceneBuildMs(device_, s, RTC_BUILD_QUALITY_LOW, options_);
+        const double sceneMediumMs = embreeSceneBuildMs(device_, s, RTC_BUILD_QUALITY_MEDIUM, options_);
+        reporter_.report({"embree-scene-low/" + s.name, n, "Mtris/s", n / (sceneLowMs * 1e3), "", 0,
+                          "rtcCommitScene from the triangles: its own wide BVH, multi-triangle leaves"});
+        reporter_.report({"embree-scene-medium/" + s.name, n, "Mtris/s", n / (sceneMediumMs * 1e3), "", 0,
+                          "rtcCommitScene from the triangles, the default quality"});
         reporter_.report({"embree-low/" + s.name + "/sah", n, "SAH", lowSah, "embree-medium", mediumSah, ""});
         reporter_.report(
             {"cpu-sah/" + s.name + "/sah", n, "SAH", cpuSahCost, "embree-medium", mediumSah, ""});
@@ -332,6 +369,8 @@ private:
                     reporter_.report({name + "/" + stage, n, "ms", ms, "", 0, ""});
             reporter_.report(
                 {name + "/bvh", n, "ms", total, "embree-low", low.buildMs, "GPU total; ratio < 1 is faster"});
+            reporter_.report({name + "/bvh", n, "ms", total, "embree-scene-low", sceneLowMs,
+                              "against Embree's own scene build from the triangles; ratio < 1 is faster"});
             double sah = checkedSah(g.bvh, boxes, name);
             reporter_.report({name + "/sah", n, "SAH", sah, "embree-low", lowSah, "ratio <= 1: no worse"});
             reporter_.report({name + "/sah", n, "SAH", sah, "embree-medium", mediumSah, ""});
