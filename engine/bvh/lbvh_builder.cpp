@@ -37,10 +37,13 @@ struct LbvhBuilder::Impl {
     Impl(const Context& c, const BuildOptions& o, const LbvhBuilderTuning& t)
         : ctx(c),
           bounds(c),
-          morton(c, o.mortonBits),
           sort(c,
                RadixSortOptions{.digitBits = t.sortDigitBits != 0 ? t.sortDigitBits
-                                                                  : defaultSortDigitBits(c, o.mortonBits)}) {
+                                                                  : defaultSortDigitBits(c, o.mortonBits)}),
+          fusion(t.fuseSortHistogram.value_or(c.info().type == "CPU")
+                     ? MortonHistogramFusion{1u << sort.digitBits(), sort.subgroupsPerWorkgroup()}
+                     : MortonHistogramFusion{}),
+          morton(c, o.mortonBits, /* boxPairs = */ false, fusion) {
         if (o.builder == BuilderKind::SplitList) {
             splitList.emplace(c, o.mortonBits);
             layout.emplace(c);
@@ -61,8 +64,9 @@ struct LbvhBuilder::Impl {
 
     const Context& ctx;
     BoundsPass bounds;
-    MortonCodesPass morton;
     RadixSort sort;
+    MortonHistogramFusion fusion;  // bvh/morton counts the sort's first digits (LbvhBuilderTuning)
+    MortonCodesPass morton;
     // --bvh karras: Apetrei's bottom-up pass builds hierarchy, layout and boxes at once.
     std::optional<LbvhRootPass> root;
     std::optional<LbvhBottomUpPass> bottomUp;
@@ -180,7 +184,7 @@ void LbvhBuilder::matchGeometry(const GpuSceneGeometry& geometry) {
     Impl& m = *impl_;
     // Box-pair geometry gets the pipelines that skip its triangle texels (made on first use).
     if (m.morton.boxPairs() != geometry.boxPairs)
-        m.morton = MortonCodesPass(m.ctx, options_.mortonBits, geometry.boxPairs);
+        m.morton = MortonCodesPass(m.ctx, options_.mortonBits, geometry.boxPairs, m.fusion);
     if (m.bottomUp && m.bottomUp->boxPairs() != geometry.boxPairs)
         m.bottomUp.emplace(m.ctx, options_.mortonBits, options_.maxLeafSize > 1,
                            m.bottomUp->slotsThroughBinding(), writesParents(options_), geometry.boxPairs);
@@ -208,15 +212,23 @@ void LbvhBuilder::record(CommandRecorder& rec, const GpuSceneGeometry& geometry)
     const bool oddPasses = m.sort.resultInAlternate(options_.mortonBits);
     Buffer& codes = oddPasses ? m.keysAlt : m.keys;
     Buffer& codeIds = oddPasses && options_.mortonBits == 63 ? m.primIdsAlt : m.primIds;
+    // With a fusion bvh/morton also counts the sort's first digits, in the sort's own chunks.
+    const bool fused = m.fusion.buckets != 0 && n > 0;
     {
         auto scope = rec.scope("morton");
-        m.morton.record(
-            rec,
-            gpu::BvhMortonPush{
-                m.header.address(), codes.address(), codeIds.address(), n,
-                options_.centroid == CentroidKind::BBox ? gpu::kBvhCentroidBBox : gpu::kBvhCentroidBarycenter,
-                options_.lattice == MortonLattice::Cube ? 1u : 0u, 0},
-            texels);
+        gpu::BvhMortonPush push{
+            m.header.address(),
+            codes.address(),
+            codeIds.address(),
+            n,
+            options_.centroid == CentroidKind::BBox ? gpu::kBvhCentroidBBox : gpu::kBvhCentroidBarycenter,
+            options_.lattice == MortonLattice::Cube ? 1u : 0u,
+            0};
+        if (fused) {
+            push.histogram = RadixSort::histogram(DeviceSpan(m.sortScratch)).address;
+            push.chunkRows = m.sort.chunkSizeFor(ElementCount::fromHost(n)) / m.ctx.subgroupSize();
+        }
+        m.morton.record(rec, push, texels);
         rec.barrier();
     }
     // RadixSort opens its own "sort" scope, so the stage reads bvh/sort. The codes' bits above mortonBits
@@ -229,7 +241,7 @@ void LbvhBuilder::record(CommandRecorder& rec, const GpuSceneGeometry& geometry)
         buffers.valuesAlt = DeviceSpan(oddPasses ? m.primIds : m.primIdsAlt);
     }
     RadixSortResult sorted = m.sort.record(rec, buffers, KeyWidth::Bits64, options_.mortonBits,
-                                           ElementCount::fromHost(n), DeviceSpan(m.sortScratch));
+                                           ElementCount::fromHost(n), DeviceSpan(m.sortScratch), fused);
     if (sorted.keys.address != m.keys.address())
         throw std::logic_error("LbvhBuilder expects the sorted codes back in bvh/keys");
     recordTree(rec, texels, n);

@@ -13,6 +13,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "engine/bvh/build_options.h"
@@ -50,6 +51,9 @@ struct LbvhBuilderTuning {
     bool nodesByAddress = false;
     // bvh/sort's digit width; 0 = the device's choice (defaultSortDigitBits below).
     uint32_t sortDigitBits = 0;
+    // bvh/morton counts the sort's first-pass digits, so bvh/sort skips that histogram kernel; unset = the
+    // device's choice (on for CPU devices, where it was measured).
+    std::optional<bool> fuseSortHistogram;
 };
 
 // bvh/sort's digit width by default: 10 bits (3 passes) for 30-bit codes on CPU devices, where a pass costs

@@ -1,24 +1,40 @@
 #include "engine/passes/morton_codes_pass.h"
 
+#include <stdexcept>
+
 #include "engine/bvh/gpu_scene_geometry.h"
 #include "engine/vk/command_recorder.h"
+#include "engine/vk/context.h"
 
 namespace rt {
 
-MortonCodesPass::MortonCodesPass(const Context& ctx, uint32_t mortonBits, bool boxPairs)
+MortonCodesPass::MortonCodesPass(const Context& ctx, uint32_t mortonBits, bool boxPairs,
+                                 const MortonHistogramFusion& fusion)
     : geometryLayout_(ctx, geometryTexelBindings(), "morton_codes_pass/geometry-layout"),
       boxPairs_(boxPairs),
-      pipeline_(ctx, PipelineDesc{"bvh/morton_codes",
-                                  gpu::kBvhWorkgroupSize,
-                                  sizeof(gpu::BvhMortonPush),
-                                  {mortonBits, boxPairs ? 1u : 0u},
-                                  {geometryLayout_.layout()}}) {}
+      fusion_(fusion),
+      subgroupSize_(ctx.subgroupSize()),
+      pipeline_(ctx,
+                PipelineDesc{"bvh/morton_codes",
+                             fusion.buckets != 0 ? fusion.subgroupsPerWorkgroup * ctx.subgroupSize()
+                                                 : gpu::kBvhWorkgroupSize,
+                             sizeof(gpu::BvhMortonPush),
+                             {mortonBits, boxPairs ? 1u : 0u, fusion.buckets, fusion.subgroupsPerWorkgroup},
+                             {geometryLayout_.layout()}}) {}
 
 void MortonCodesPass::record(CommandRecorder& rec, const gpu::BvhMortonPush& push, VkDescriptorSet geometry) const {
     rec.bind(pipeline_);
     rec.bindSet(geometry);
     rec.push(push);
-    rec.dispatchThreads(push.primCount);
+    if (fusion_.buckets == 0) {
+        rec.dispatchThreads(push.primCount);
+        return;
+    }
+    if (push.primCount == 0) return;
+    if (push.chunkRows == 0) throw std::logic_error("MortonCodesPass: a fused histogram needs chunkRows");
+    const uint64_t chunkKeys = uint64_t{push.chunkRows} * subgroupSize_;
+    const uint64_t chunks = (push.primCount + chunkKeys - 1) / chunkKeys;
+    rec.dispatchGroups((chunks + fusion_.subgroupsPerWorkgroup - 1) / fusion_.subgroupsPerWorkgroup);
 }
 
 }  // namespace rt

@@ -11,19 +11,31 @@ namespace rt {
 class CommandRecorder;
 class Context;
 
+// Counting the first radix-sort pass's digits in bvh/morton (see the shader): the sort's buckets and
+// chunks per work-group (RadixSort::digitBits, subgroupsPerWorkgroup); buckets = 0 fuses nothing.
+struct MortonHistogramFusion {
+    uint32_t buckets = 0;
+    uint32_t subgroupsPerWorkgroup = 1;
+    bool operator==(const MortonHistogramFusion&) const = default;
+};
+
 class MortonCodesPass {
 public:
     // boxPairs: the geometry is GpuSceneGeometry::fromBoxes's (read without the triangle texels).
-    MortonCodesPass(const Context& ctx, uint32_t mortonBits, bool boxPairs = false);
+    MortonCodesPass(const Context& ctx, uint32_t mortonBits, bool boxPairs = false,
+                    const MortonHistogramFusion& fusion = {});
     bool boxPairs() const { return boxPairs_; }
-    // Binds, pushes and dispatches one thread per triangle; the caller owns the buffers, the barriers and the
-    // timing scope.
+    const MortonHistogramFusion& fusion() const { return fusion_; }
+    // Binds, pushes and dispatches one thread per triangle (with a fusion, one subgroup per chunk of
+    // push.chunkRows rows); the caller owns the buffers, the barriers and the timing scope.
     // `geometry` is a GpuSceneGeometry::texels set (engine/bvh/gpu_scene_geometry.h).
     void record(CommandRecorder& rec, const gpu::BvhMortonPush& push, VkDescriptorSet geometry) const;
 
 private:
     BindingSet geometryLayout_;  // only its layout: any GpuSceneGeometry::texels set matches it
     bool boxPairs_;
+    MortonHistogramFusion fusion_;
+    uint32_t subgroupSize_;
     ComputePipeline pipeline_;
 };
 

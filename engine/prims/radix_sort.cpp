@@ -92,9 +92,16 @@ VkDeviceSize RadixSort::scratchBytes(uint32_t maxCount) const {
            scan_.scratchBytes(histogramLength);
 }
 
+DeviceSpan RadixSort::histogram(DeviceSpan scratch) {
+    return scratch.subspan(kHistogramCountBytes, scratch.sizeBytes - kHistogramCountBytes);
+}
+
 RadixSortResult RadixSort::record(CommandRecorder& rec, const RadixSortBuffers& buffers, KeyWidth width,
-                                  uint32_t keyBits, ElementCount count, DeviceSpan scratch) const {
+                                  uint32_t keyBits, ElementCount count, DeviceSpan scratch,
+                                  bool firstHistogramRecorded) const {
     requireCount(count, "RadixSort");
+    if (firstHistogramRecorded && count.onDevice())
+        throw std::logic_error("RadixSort: a first histogram recorded by the caller needs a host count");
     const uint32_t keyWords = static_cast<uint32_t>(width);
     if (keyBits > 32 * keyWords)
         throw std::logic_error("RadixSort: " + std::to_string(keyBits) + " key bits in " +
@@ -170,7 +177,7 @@ RadixSortResult RadixSort::record(CommandRecorder& rec, const RadixSortBuffers& 
         push.shift = pass * digitBits_;
         push.digitBits = std::min(digitBits_, keyBits - pass * digitBits_);
         push.chunkRows = chunk / shape_.subgroupSize;
-        {
+        if (pass > 0 || !firstHistogramRecorded) {
             auto stage = rec.scope("histogram");
             rec.bind(histogramPipeline);
             rec.push(push);

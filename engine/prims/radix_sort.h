@@ -76,8 +76,16 @@ public:
 
     // Sorts count pairs by key bits [0, keyBits) (1..32 for Bits32, 1..64 for Bits64; 0 leaves the input as
     // it is). Key bits at or above keyBits are carried along but do not take part in the order.
+    // firstHistogramRecorded: the caller has already written the first pass's digit counts into
+    // histogram(scratch), as prims/radix_histogram would (chunks of chunkSizeFor(count) keys,
+    // subgroupsPerWorkgroup() per work-group, counts[d * chunks + c] for the keys' low digitBits() bits)
+    // with a barrier after; host counts only. bvh/morton does this (shaders/bvh/morton_codes.comp).
     RadixSortResult record(CommandRecorder& rec, const RadixSortBuffers& buffers, KeyWidth width,
-                           uint32_t keyBits, ElementCount count, DeviceSpan scratch) const;
+                           uint32_t keyBits, ElementCount count, DeviceSpan scratch,
+                           bool firstHistogramRecorded = false) const;
+    // Where record() keeps the digit counts in its scratch, and the work-group shape of its chunks.
+    static DeviceSpan histogram(DeviceSpan scratch);
+    uint32_t subgroupsPerWorkgroup() const { return shape_.subgroups; }
 
 private:
     PrefixScan scan_;

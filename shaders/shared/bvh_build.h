@@ -66,6 +66,9 @@ struct BvhMortonPush {
     uint centroidMode;  // kBvhCentroidBarycenter or kBvhCentroidBBox
     uint cubeLattice;   // 1: MortonLattice::Cube, 0: the seed's box lattice
     uint codeGuard;     // 0; a value the compiler cannot see (bvh/morton_codes.comp)
+    RtDeviceAddress histogram;  // with the fused first sort histogram: RadixSort::histogram(scratch)
+    uint chunkRows;             // ... and its chunks' rows (RadixSort::chunkSizeFor / subgroup size)
+    uint pad0;
 };
 
 struct BvhSplitMarkersPush {
@@ -219,7 +222,7 @@ static_assert(sizeof(rt::gpu::BvhPlocPush) == 112);
 static_assert(sizeof(rt::gpu::BvhBuildNode) == 24);
 static_assert(sizeof(rt::gpu::BvhBuildHeader) == 48);
 static_assert(sizeof(rt::gpu::BvhBoundsPush) == 16);
-static_assert(sizeof(rt::gpu::BvhMortonPush) == 40);
+static_assert(sizeof(rt::gpu::BvhMortonPush) == 56);
 static_assert(sizeof(rt::gpu::BvhSplitMarkersPush) == 24);
 static_assert(sizeof(rt::gpu::BvhSplitArgsPush) == 32);
 static_assert(sizeof(rt::gpu::BvhSplitUnpackPush) == 32);

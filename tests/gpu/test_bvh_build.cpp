@@ -4,6 +4,7 @@
 // on random rays.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <map>
 #include <memory>
@@ -15,6 +16,7 @@
 #include "engine/bvh/gpu_scene_geometry.h"
 #include "engine/bvh/lbvh_builder.h"
 #include "engine/bvh/ploc_hierarchy.h"
+#include "engine/prims/radix_sort.h"
 #include "engine/stats/stage_times.h"
 #include "engine/vk/buffer.h"
 #include "engine/vk/command_recorder.h"
@@ -297,6 +299,43 @@ TEST_F(BvhBuildTest, BoxGeometryBuildsTheTreeOfItsBoxes) {
     EXPECT_THROW(GpuSceneGeometry::fromBoxes(ctx(), inverted), std::invalid_argument);
     std::vector<Aabb> nan{Aabb{glm::vec3(0.0f), glm::vec3(std::nanf(""), 1.0f, 1.0f)}};
     EXPECT_THROW(GpuSceneGeometry::fromBoxes(ctx(), nan), std::invalid_argument);
+}
+
+// bvh/morton counting the sort's first digits (LbvhBuilderTuning::fuseSortHistogram, on by default on CPU
+// devices) and the sort's own histogram kernel must give the same sorted keys and tree, at sizes that pick
+// different sort chunks (RadixSort::chunkSizeFor).
+TEST_F(BvhBuildTest, FusedFirstHistogramGivesTheSameTree) {
+    for (uint32_t n : {1u, 2u, 1000u, 100003u, 300007u}) {
+        const Soup s = randomSoup(n, 900 + n);
+        GpuSceneGeometry geometry = GpuSceneGeometry::upload(ctx(), s.positions, s.triangles);
+        for (uint32_t bits : {30u, 63u}) {
+            SCOPED_TRACE(std::to_string(n) + " triangles, " + std::to_string(bits) + " bits");
+            std::vector<uint64_t> keys[2];
+            BvhHost trees[2];
+            for (int fused = 0; fused < 2; ++fused) {
+                LbvhBuilderTuning tuning;
+                tuning.fuseSortHistogram = fused == 1;
+                LbvhBuilder builder(ctx(), BuildOptions{BuilderKind::Karras, bits}, tuning);
+                GpuProfiler profiler(ctx());
+                CommandRecorder rec(ctx(), &profiler);
+                builder.record(rec, geometry);
+                StageTimes times;
+                rec.submitAndWait(&times);
+                keys[fused] = builder.sortedKeys().download<uint64_t>(n);
+                trees[fused] = builder.download();
+                // The fused build has one histogram kernel fewer per build.
+                const StageStat* histogram = times.find("bvh/sort/histogram");
+                ASSERT_NE(histogram, nullptr);
+                RadixSort sort(ctx(), RadixSortOptions{.digitBits = defaultSortDigitBits(ctx(), bits)});
+                EXPECT_EQ(histogram->count, sort.passCount(bits) - (fused ? 1u : 0u));
+            }
+            EXPECT_TRUE(std::is_sorted(keys[1].begin(), keys[1].end(), [&](uint64_t a, uint64_t b) {
+                return bits == 30 ? (a & 0xFFFFFFFFu) < (b & 0xFFFFFFFFu) : a < b;
+            }));
+            EXPECT_EQ(keys[0], keys[1]);
+            expectSameNodes(trees[0], trees[1], "fused vs separate");
+        }
+    }
 }
 
 TEST_F(BvhBuildTest, DegenerateScenes) {
