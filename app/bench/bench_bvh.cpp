@@ -16,6 +16,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <optional>
 #include <random>
@@ -227,30 +228,95 @@ double embreeSceneBuildMs(RTCDevice device, const BenchScene& s, RTCBuildQuality
     });
 }
 
+// Embree LOW builds one at a time, for interleaving with GPU builds: the same arguments, primitive array
+// and RTCBVH (whose memory later builds reuse, as buildEmbree's timed runs do) every time.
+class EmbreeLowRuns {
+public:
+    EmbreeLowRuns(RTCDevice device, const std::vector<Aabb>& boxes)
+        : device_(device), boxes_(boxes), prims_(boxes.size()), bvh_(rtcNewBVH(device)) {
+        args_ = rtcDefaultBuildArguments();
+        args_.buildQuality = RTC_BUILD_QUALITY_LOW;
+        args_.maxBranchingFactor = 2;
+        args_.maxDepth = 1024;
+        args_.minLeafSize = 1;
+        args_.maxLeafSize = 1;
+        args_.bvh = bvh_;
+        args_.primitives = prims_.data();
+        args_.primitiveCount = prims_.size();
+        args_.primitiveArrayCapacity = prims_.size();
+        args_.createNode = embreeCreateNode;
+        args_.setNodeChildren = embreeSetChildren;
+        args_.setNodeBounds = embreeSetBounds;
+        args_.createLeaf = embreeCreateLeaf;
+        once();  // first-touch of its memory, untimed by the caller
+    }
+    ~EmbreeLowRuns() { rtcReleaseBVH(bvh_); }
+    EmbreeLowRuns(const EmbreeLowRuns&) = delete;
+    EmbreeLowRuns& operator=(const EmbreeLowRuns&) = delete;
+
+    // One build's wall-clock ms (the primitive array, which rtcBuildBVH reorders, refilled untimed).
+    double once() {
+        for (size_t i = 0; i < boxes_.size(); ++i)
+            prims_[i] =
+                RTCBuildPrimitive{boxes_[i].lo.x, boxes_[i].lo.y, boxes_[i].lo.z, 0u,
+                                  boxes_[i].hi.x, boxes_[i].hi.y, boxes_[i].hi.z, static_cast<unsigned>(i)};
+        void* root = nullptr;
+        args_.primitiveCount = prims_.size();
+        double ms = wallMs([&] { root = rtcBuildBVH(&args_); });
+        if (!root)
+            throw std::runtime_error("rtcBuildBVH failed: Embree error " +
+                                     std::to_string(rtcGetDeviceError(device_)));
+        return ms;
+    }
+
+private:
+    RTCDevice device_;
+    const std::vector<Aabb>& boxes_;
+    std::vector<RTCBuildPrimitive> prims_;
+    RTCBVH bvh_;
+    RTCBuildArguments args_;
+};
+
 // ---- the GPU builds ----
 
 struct GpuResult {
     std::map<std::string, double> stageMs;  // medians; "bvh" is the total
+    // With an interleaved baseline: its median time in those runs, and the median over runs of
+    // baseline ms / GPU ms (above 1: the GPU build is faster).
+    double interleavedBaselineMs = 0;
+    double pairedSpeedRatio = 0;
     uint64_t deviceBytes = 0;
     uint64_t bvhBytes = 0;
     BvhHost bvh;
 };
 
+// interleavedBaseline (optional): one baseline build, run after every GPU build so that both see the same
+// moments of a machine whose speed drifts (this VM's by 20-40 % over minutes).
 GpuResult buildGpu(const Context& ctx, const GpuSceneGeometry& geometry, const BuildOptions& buildOptions,
-                   const BenchOptions& options) {
+                   const BenchOptions& options, const std::function<double()>& interleavedBaseline = {}) {
     LbvhBuilder builder(ctx, buildOptions);
     GpuProfiler profiler(ctx);
     CommandRecorder rec(ctx, &profiler);
     std::map<std::string, std::vector<double>> samples;
+    std::vector<double> baselineMs, speedRatios;
     for (uint32_t run = 0; run < options.warmup + options.timedRuns(); ++run) {
         builder.record(rec, geometry);
         StageTimes times;
         rec.submitAndWait(&times);
+        double baseline = interleavedBaseline ? interleavedBaseline() : 0;
         if (run < options.warmup) continue;
         for (const StageStat& s : times.stages()) samples[s.name].push_back(s.totalMs);
+        if (interleavedBaseline) {
+            baselineMs.push_back(baseline);
+            speedRatios.push_back(baseline / samples["bvh"].back());
+        }
     }
     GpuResult r;
     for (auto& [name, values] : samples) r.stageMs[name] = median(values);
+    if (interleavedBaseline) {
+        r.interleavedBaselineMs = median(baselineMs);
+        r.pairedSpeedRatio = median(speedRatios);
+    }
     r.deviceBytes = builder.deviceBytes() + geometry.positions.sizeBytes() + geometry.triangles.sizeBytes();
     r.bvhBytes = builder.bvhBytes();
     r.bvh = builder.download();
@@ -319,6 +385,7 @@ private:
 
         GpuSceneGeometry geometry = GpuSceneGeometry::upload(ctx_, s.positions, s.triangles);
         std::optional<GpuSceneGeometry> boxGeometry;  // made when a from-boxes configuration runs
+        std::optional<EmbreeLowRuns> embreeRuns;      // made when a karras configuration runs
         // karras30-box: the seed's box-shaped lattice, to show what cubic cells buy. karras30-from-boxes:
         // built from the same primitive boxes Embree's rtcBuildBVH is given (GpuSceneGeometry::fromBoxes),
         // so the build gathers no vertices, as Embree's does not; the others build from the triangles.
@@ -349,7 +416,13 @@ private:
             GpuResult g;
             try {
                 if (config.fromBoxes && !boxGeometry) boxGeometry = GpuSceneGeometry::fromBoxes(ctx_, boxes);
-                g = buildGpu(ctx_, config.fromBoxes ? *boxGeometry : geometry, o, options_);
+                // karras builds get Embree LOW interleaved run by run: the comparison.
+                std::function<double()> interleaved;
+                if (o.builder == BuilderKind::Karras) {
+                    if (!embreeRuns) embreeRuns.emplace(device_, boxes);
+                    interleaved = [&] { return embreeRuns->once(); };
+                }
+                g = buildGpu(ctx_, config.fromBoxes ? *boxGeometry : geometry, o, options_, interleaved);
             } catch (const std::runtime_error& e) {
                 // The split list's marker list can outgrow the device (its bytes grow with 3k n).
                 std::fprintf(stderr, "rendertool-bench: %s skipped: %s\n", name.c_str(), e.what());
@@ -371,6 +444,14 @@ private:
                 {name + "/bvh", n, "ms", total, "embree-low", low.buildMs, "GPU total; ratio < 1 is faster"});
             reporter_.report({name + "/bvh", n, "ms", total, "embree-scene-low", sceneLowMs,
                               "against Embree's own scene build from the triangles; ratio < 1 is faster"});
+            if (g.pairedSpeedRatio > 0) {
+                reporter_.report({name + "/bvh-interleaved", n, "ms", total, "embree-low-interleaved",
+                                  g.interleavedBaselineMs,
+                                  "Embree LOW built after each GPU build; ratio < 1 is faster"});
+                reporter_.report(
+                    {name + "/speed-vs-embree-low-paired", n, "x", g.pairedSpeedRatio, "", 0,
+                     "median over the interleaved runs of Embree LOW ms / GPU ms; above 1: faster"});
+            }
             double sah = checkedSah(g.bvh, boxes, name);
             reporter_.report({name + "/sah", n, "SAH", sah, "embree-low", lowSah, "ratio <= 1: no worse"});
             reporter_.report({name + "/sah", n, "SAH", sah, "embree-medium", mediumSah, ""});
