@@ -407,7 +407,9 @@ TEST_F(PrimsSortTest, LargeSortsTakeLargerChunks) {
         EXPECT_EQ(chunk % smallest, 0u) << n;
         EXPECT_GE(chunk, smallest) << n;
         EXPECT_LE(chunk, std::max(smallest, largest)) << n;
-        if (ctx().info().type == "CPU") EXPECT_GT(chunk, smallest) << n;
+        if (ctx().info().type == "CPU") {
+            EXPECT_GT(chunk, smallest) << n;
+        }
         chunks.push_back(chunk);
         uint32_t multiple = n / chunk * chunk;
         for (uint32_t m : {n, multiple}) {
@@ -416,7 +418,9 @@ TEST_F(PrimsSortTest, LargeSortsTakeLargerChunks) {
                 prepare(sort, rec, m, KeyWidth::Bits32, 32, Distribution::FewDistinct, false, seed++));
         }
     }
-    if (ctx().info().type == "CPU") EXPECT_GT(chunks[1], chunks[0]);
+    if (ctx().info().type == "CPU") {
+        EXPECT_GT(chunks[1], chunks[0]);
+    }
     EXPECT_EQ(sort.chunkSizeFor(ElementCount::fromDevice(0x1000, 1u << 20)), smallest);
     RadixSort fixed(ctx(), {RadixRanking::Auto, 2 * smallest, 0});
     EXPECT_EQ(fixed.chunkSizeFor(ElementCount::fromHost(1u << 22)), 2 * smallest);
