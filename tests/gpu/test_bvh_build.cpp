@@ -256,7 +256,7 @@ TEST_F(BvhBuildTest, ParentLinksOnlyWhenAskedForAndTheTreeIsTheSame) {
 // tree must be the one the same corners give as plain triangles, and with box centres the one the
 // original triangles give.
 TEST_F(BvhBuildTest, BoxGeometryBuildsTheTreeOfItsBoxes) {
-    for (uint32_t n : {2u, 3u, 257u, 100003u}) {
+    for (uint32_t n : {0u, 1u, 2u, 3u, 257u, 100003u}) {
         const Soup s = randomSoup(n, 700 + n);
         const std::vector<Aabb> boxes = triangleBoxes(s.positions, s.triangles);
         Soup corners;
