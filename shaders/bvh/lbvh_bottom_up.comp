@@ -117,6 +117,9 @@ void main() {
     // The leaf: its box and the deltas just outside its range [k, k].
     uint64_t code;
     uint prim = mortonLoadKeyAndPrimId(pc.keys, pc.primIds, k, code);
+    // The triangle's vertex indices now, its vertices below: the gather then overlaps the neighbour loads
+    // and deltas (spheres-1M bvh/hierarchy x0.98-0.99, both kernels in one process).
+    uvec3 triangle = geometryTriangle(prim);
     if (kMortonBits == 30u && valid) UintArray(pc.primIds).v[k] = prim;  // the leaf order, for traversal
     // The neighbours' codes from the neighbouring lanes; only the subgroup's end lanes load theirs.
     uint64_t codeLeft = packUint2x32(subgroupShuffle(unpackUint2x32(code), max(lane, 1u) - 1u));
@@ -126,7 +129,7 @@ void main() {
     int deltaLeft = k > 0u ? delta(codeLeft, code, k - 1u, k) : -1;
     int deltaRight = k + 1u < n ? delta(code, codeRight, k, k + 1u) : -1;
     vec3 lo, hi;
-    geometryTriangleBox(prim, lo, hi);
+    geometryTriangleBoxOf(triangle, lo, hi);
     uint l = k, r = k;
     uint ref = k;     // the slot's index field: sorted position of a leaf, node id of an inner node
     uint count = 1u;  // the slot's count field: 1 for a leaf, 0 for an inner node

@@ -39,6 +39,16 @@ void geometryTriangleVertices(uint t, out vec3 a, out vec3 b, out vec3 c) {
     c = geometryVertex(tri.z);
 }
 
+// The box of a triangle whose vertex indices (geometryTriangle) were fetched earlier, so that the dependent
+// vertex fetches start later and the index fetch's latency overlaps other work.
+void geometryTriangleBoxOf(uvec3 tri, out vec3 lo, out vec3 hi) {
+    vec3 a = geometryVertex(tri.x);
+    vec3 b = geometryVertex(tri.y);
+    vec3 c = kGeometryBoxPairs ? a : geometryVertex(tri.z);
+    lo = min(min(a, b), c);
+    hi = max(max(a, b), c);
+}
+
 void geometryTriangleBox(uint t, out vec3 lo, out vec3 hi) {
     vec3 a, b, c;
     geometryTriangleVertices(t, a, b, c);
