@@ -169,11 +169,16 @@ void LbvhBuilder::reserve(uint32_t triangleCount) {
     if (m.ploc) m.ploc->reserve(static_cast<uint32_t>(n));
     if (m.bottomUp) {
         const Buffer& tree = options_.maxLeafSize > 1 ? m.treeNodes : m.nodes;
-        const bool throughBinding =
-            !tuning_.nodesByAddress && LbvhBottomUpPass::fitsOneBinding(ctx, tree.sizeBytes());
-        if (throughBinding != m.bottomUp->slotsThroughBinding())
+        // One storage-buffer binding where the nodes fit it, two where they fit two (splitSlots), else
+        // the device address (LbvhBuilderTuning forces the address or a small split in tests).
+        const uint64_t slots = tree.sizeBytes() / 32;
+        const uint32_t perBinding = tuning_.slotsPerBinding != 0 ? tuning_.slotsPerBinding / 8 * 8
+                                                                 : LbvhBottomUpPass::maxSlotsPerBinding(ctx);
+        const bool throughBinding = !tuning_.nodesByAddress && slots <= 2 * uint64_t{perBinding};
+        const uint32_t splitSlots = throughBinding && slots > perBinding ? perBinding : 0;
+        if (throughBinding != m.bottomUp->slotsThroughBinding() || splitSlots != m.bottomUp->splitSlots())
             m.bottomUp.emplace(ctx, options_.mortonBits, options_.maxLeafSize > 1, throughBinding,
-                               writesParents(options_), m.bottomUp->boxPairs());
+                               writesParents(options_), m.bottomUp->boxPairs(), splitSlots);
         m.slotSet = m.bottomUp->makeSlotSet(ctx, tree);
     }
     m.capacity = static_cast<uint32_t>(n);
@@ -187,7 +192,8 @@ void LbvhBuilder::matchGeometry(const GpuSceneGeometry& geometry) {
         m.morton = MortonCodesPass(m.ctx, options_.mortonBits, geometry.boxPairs, m.fusion);
     if (m.bottomUp && m.bottomUp->boxPairs() != geometry.boxPairs)
         m.bottomUp.emplace(m.ctx, options_.mortonBits, options_.maxLeafSize > 1,
-                           m.bottomUp->slotsThroughBinding(), writesParents(options_), geometry.boxPairs);
+                           m.bottomUp->slotsThroughBinding(), writesParents(options_), geometry.boxPairs,
+                           m.bottomUp->splitSlots());
 }
 
 void LbvhBuilder::record(CommandRecorder& rec, const GpuSceneGeometry& geometry) {

@@ -49,6 +49,9 @@ struct LbvhBuilderTuning {
     // karras: lbvh_bottom_up reaches the node array by device address even where it fits one storage-buffer
     // binding (the path taken for node arrays above maxStorageBufferRange).
     bool nodesByAddress = false;
+    // karras: at most this many 32-byte child slots per storage-buffer binding (a multiple of 8; 0 = the
+    // device's maxStorageBufferRange): node arrays of up to twice that are split over two bindings.
+    uint32_t slotsPerBinding = 0;
     // bvh/sort's digit width; 0 = the device's choice (defaultSortDigitBits below).
     uint32_t sortDigitBits = 0;
     // bvh/morton counts the sort's first-pass digits, so bvh/sort skips that histogram kernel; unset = the

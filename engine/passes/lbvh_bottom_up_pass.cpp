@@ -1,6 +1,7 @@
 #include "engine/passes/lbvh_bottom_up_pass.h"
 
 #include <algorithm>
+#include <stdexcept>
 
 #include "engine/bvh/gpu_scene_geometry.h"
 #include "engine/vk/buffer.h"
@@ -16,31 +17,45 @@ uint32_t divergentBarriers(const Context& ctx) {
 }
 
 std::vector<BindingDesc> slotBindings() {
-    return {{0, BindingKind::StorageBuffer}};
+    return {{0, BindingKind::StorageBuffer}, {1, BindingKind::StorageBuffer}};
 }
 
 }  // namespace
 
 LbvhBottomUpPass::LbvhBottomUpPass(const Context& ctx, uint32_t mortonBits, bool collapse,
-                                   bool slotsThroughBinding, bool parentLinks, bool boxPairs)
+                                   bool slotsThroughBinding, bool parentLinks, bool boxPairs,
+                                   uint32_t splitSlots)
     : geometryLayout_(ctx, geometryTexelBindings(), "lbvh_bottom_up_pass/geometry-layout"),
       slotLayout_(ctx, slotBindings(), "lbvh_bottom_up_pass/slot-layout"),
       slotsThroughBinding_(slotsThroughBinding),
       boxPairs_(boxPairs),
+      splitSlots_(slotsThroughBinding ? splitSlots : 0),
       pipeline_(ctx, PipelineDesc{"bvh/lbvh_bottom_up",
                                   gpu::kBvhWorkgroupSize,
                                   sizeof(gpu::BvhBottomUpPush),
                                   {mortonBits, divergentBarriers(ctx), collapse ? 1u : 0u,
-                                   slotsThroughBinding ? 1u : 0u, parentLinks ? 1u : 0u, boxPairs ? 1u : 0u},
+                                   slotsThroughBinding ? 1u : 0u, parentLinks ? 1u : 0u, boxPairs ? 1u : 0u,
+                                   slotsThroughBinding ? splitSlots : 0u},
                                   {geometryLayout_.layout(), slotLayout_.layout()}}) {}
 
-bool LbvhBottomUpPass::fitsOneBinding(const Context& ctx, VkDeviceSize nodeBytes) {
-    return nodeBytes <= ctx.info().maxStorageBufferRange;
+uint32_t LbvhBottomUpPass::maxSlotsPerBinding(const Context& ctx) {
+    return static_cast<uint32_t>(std::min<uint64_t>(ctx.info().maxStorageBufferRange / 256 * 8, 1u << 30));
 }
 
 BindingSet LbvhBottomUpPass::makeSlotSet(const Context& ctx, const Buffer& nodes) const {
     BindingSet set(ctx, slotBindings(), "bvh/hierarchy/slot-set");
-    set.writeStorageBuffer(0, nodes, 0, std::min<VkDeviceSize>(nodes.sizeBytes(), ctx.info().maxStorageBufferRange));
+    const VkDeviceSize range = ctx.info().maxStorageBufferRange;
+    if (splitSlots_ == 0) {
+        VkDeviceSize bytes = std::min<VkDeviceSize>(nodes.sizeBytes(), range);
+        set.writeStorageBuffer(0, nodes, 0, bytes);
+        set.writeStorageBuffer(1, nodes, 0, bytes);
+        return set;
+    }
+    const VkDeviceSize split = VkDeviceSize(splitSlots_) * 32;
+    if (split >= nodes.sizeBytes() || nodes.sizeBytes() - split > range)
+        throw std::logic_error("LbvhBottomUpPass: the node array does not fit the split bindings");
+    set.writeStorageBuffer(0, nodes, 0, split);
+    set.writeStorageBuffer(1, nodes, split, nodes.sizeBytes() - split);
     return set;
 }
 

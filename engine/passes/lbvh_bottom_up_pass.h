@@ -19,14 +19,18 @@ public:
     // node array (one 32-byte access per slot; see the shader) instead of its device address.
     // parentLinks: write parents[] (BuildOptions::parentLinks; collapse needs them too).
     // boxPairs: the geometry is GpuSceneGeometry::fromBoxes's (read without the triangle texels).
+    // splitSlots: with slotsThroughBinding, 0 for one binding of the whole array, else binding 0 holds
+    // slots [0, splitSlots) and binding 1 the rest (node arrays above one binding's range).
     LbvhBottomUpPass(const Context& ctx, uint32_t mortonBits, bool collapse, bool slotsThroughBinding,
-                     bool parentLinks, bool boxPairs);
+                     bool parentLinks, bool boxPairs, uint32_t splitSlots = 0);
     bool boxPairs() const { return boxPairs_; }
-    // Whether a node array of this size fits one storage-buffer binding.
-    static bool fitsOneBinding(const Context& ctx, VkDeviceSize nodeBytes);
     bool slotsThroughBinding() const { return slotsThroughBinding_; }
-    // The set for record(): a storage-buffer binding of `nodes`, the array push.nodes points at (only its
-    // first maxStorageBufferRange bytes when it is larger, and then unused).
+    uint32_t splitSlots() const { return splitSlots_; }
+    // The most 32-byte slots one binding may hold: maxStorageBufferRange, in whole 256-byte steps so that
+    // a second binding's offset is aligned on any device.
+    static uint32_t maxSlotsPerBinding(const Context& ctx);
+    // The set for record(): storage-buffer bindings of `nodes`, the array push.nodes points at (with no
+    // split, binding 0 covers its first maxStorageBufferRange bytes and binding 1 repeats it, unused).
     BindingSet makeSlotSet(const Context& ctx, const Buffer& nodes) const;
     // Binds, pushes and dispatches one thread per leaf (n >= 2); the caller owns the buffers, the barriers
     // and the timing scope.
@@ -39,6 +43,7 @@ private:
     BindingSet slotLayout_;      // likewise, for makeSlotSet's sets
     bool slotsThroughBinding_;
     bool boxPairs_;
+    uint32_t splitSlots_;
     ComputePipeline pipeline_;
 };
 

@@ -64,8 +64,35 @@ const uint kMaxSteps = 128u;
 layout(buffer_reference, std430, buffer_reference_align = 8) coherent buffer Words64 { uint64_t v[]; };
 layout(buffer_reference, std430, buffer_reference_align = 4) coherent buffer Words32 { uint v[]; };
 
-// The same nodes as child slots of 32 bytes: slot 2 node + side.
+// The same nodes as child slots of 32 bytes: slot 2 node + side. Specialization constant 8: with a
+// value s > 0 binding 0 holds slots [0, s) and binding 1 the rest, for node arrays above
+// maxStorageBufferRange (lavapipe's 128 MiB, 2M triangles) but within two of it (spheres-4M). A slot
+// access then runs both bindings' loops over the lanes, each for its own lanes: still fewer loops than
+// the device address's one per component.
+layout(constant_id = 8) const uint kSlotsPerBinding = 0;
 layout(set = 1, binding = 0, std430) coherent buffer NodeSlots { u64vec4 slot[]; } nodeSlots;
+layout(set = 1, binding = 1, std430) coherent buffer NodeSlotsHigh { u64vec4 slot[]; } nodeSlotsHigh;
+
+u64vec4 loadSlot(uint s) {
+    if (kSlotsPerBinding == 0u) return nodeSlots.slot[s];
+    u64vec4 v;
+    if (s < kSlotsPerBinding) {
+        v = nodeSlots.slot[s];
+    } else {
+        v = nodeSlotsHigh.slot[s - kSlotsPerBinding];
+    }
+    return v;
+}
+
+void storeSlot(uint s, u64vec4 v) {
+    if (kSlotsPerBinding == 0u) {
+        nodeSlots.slot[s] = v;
+    } else if (s < kSlotsPerBinding) {
+        nodeSlots.slot[s] = v;
+    } else {
+        nodeSlotsHigh.slot[s - kSlotsPerBinding] = v;
+    }
+}
 
 uint64_t pack2(float a, float b) { return packUint2x32(uvec2(floatBitsToUint(a), floatBitsToUint(b))); }
 uint64_t pack2(float a, uint b) { return packUint2x32(uvec2(floatBitsToUint(a), b)); }
@@ -73,7 +100,7 @@ uint64_t pack2(float a, uint b) { return packUint2x32(uvec2(floatBitsToUint(a), 
 // A child slot's box, stored as (lo.xy, lo.z + index, hi.xy, hi.z + count) from 64-bit word w0.
 void loadBox(uint64_t base, uint w0, out vec3 lo, out vec3 hi) {
     if (kSlotsThroughBinding) {
-        u64vec4 s = nodeSlots.slot[w0 >> 2];
+        u64vec4 s = loadSlot(w0 >> 2);
         lo = vec3(uintBitsToFloat(unpackUint2x32(s.x)), uintBitsToFloat(unpackUint2x32(s.y).x));
         hi = vec3(uintBitsToFloat(unpackUint2x32(s.z)), uintBitsToFloat(unpackUint2x32(s.w).x));
         return;
@@ -92,7 +119,7 @@ int delta(uint64_t ci, uint64_t cj, uint i, uint j) { return mortonCommonPrefix(
 void writeChildSlot(Words64 slots, uint node, bool left, vec3 lo, vec3 hi, uint ref, uint count) {
     u64vec4 slot = u64vec4(pack2(lo.x, lo.y), pack2(lo.z, ref), pack2(hi.x, hi.y), pack2(hi.z, count));
     if (kSlotsThroughBinding) {
-        nodeSlots.slot[2u * node + (left ? 0u : 1u)] = slot;
+        storeSlot(2u * node + (left ? 0u : 1u), slot);
         return;
     }
     uint w = 8u * node + (left ? 0u : 4u);

@@ -27,17 +27,26 @@ class BvhHierarchyTest : public test::GpuTest {
 protected:
     static void TearDownTestSuite() { builders().clear(); }
 
+    // How karras reaches the child slots: one storage-buffer binding, the device address (the path for node
+    // arrays above two bindings' range), or two bindings split at kSplitSlots slots (the path for arrays
+    // above one binding's range, forced here for small trees: 4096 and more codes use both).
+    enum class NodeAccess { Binding, Address, SplitBindings };
+    static constexpr uint32_t kSplitSlots = 4096;
+
     // One builder per (builder, width, node access), reused across cases: the buffers grow as needed.
-    static std::map<std::tuple<int, uint32_t, bool>, std::unique_ptr<LbvhBuilder>>& builders() {
-        static std::map<std::tuple<int, uint32_t, bool>, std::unique_ptr<LbvhBuilder>> map;
+    static std::map<std::tuple<int, uint32_t, int>, std::unique_ptr<LbvhBuilder>>& builders() {
+        static std::map<std::tuple<int, uint32_t, int>, std::unique_ptr<LbvhBuilder>> map;
         return map;
     }
-    LbvhBuilder& builder(BuilderKind kind, uint32_t bits, bool nodesByAddress) {
-        auto& slot = builders()[{static_cast<int>(kind), bits, nodesByAddress}];
-        if (!slot)
+    LbvhBuilder& builder(BuilderKind kind, uint32_t bits, NodeAccess access) {
+        auto& slot = builders()[{static_cast<int>(kind), bits, static_cast<int>(access)}];
+        if (!slot) {
+            LbvhBuilderTuning tuning;
+            tuning.nodesByAddress = access == NodeAccess::Address;
+            tuning.slotsPerBinding = access == NodeAccess::SplitBindings ? kSplitSlots : 0;
             slot = std::make_unique<LbvhBuilder>(
-                ctx(), BuildOptions{.builder = kind, .mortonBits = bits, .parentLinks = true},
-                LbvhBuilderTuning{nodesByAddress});
+                ctx(), BuildOptions{.builder = kind, .mortonBits = bits, .parentLinks = true}, tuning);
+        }
         return *slot;
     }
 
@@ -68,14 +77,19 @@ protected:
         GpuSceneGeometry geometry = GpuSceneGeometry::upload(ctx(), corners, triangles);
         BvhHost expected = buildRadixTreeCpu(sorted, boxes, bits);
         ASSERT_EQ(validateBvh(expected, boxes), "");
-        // Karras twice: its child slots through a storage-buffer binding (wherever the nodes fit one) and
-        // through the node array's device address (the path for arrays above maxStorageBufferRange).
-        const std::pair<BuilderKind, bool> configs[] = {
-            {BuilderKind::Karras, false}, {BuilderKind::Karras, true}, {BuilderKind::SplitList, false}};
-        for (auto [kind, nodesByAddress] : configs) {
-            SCOPED_TRACE(toString(kind) + (nodesByAddress ? " (nodes by address)" : "") + ", " +
-                         std::to_string(bits) + " bits, " + std::to_string(n) + " codes");
-            LbvhBuilder& b = builder(kind, bits, nodesByAddress);
+        // Karras three times, one per NodeAccess.
+        const std::pair<BuilderKind, NodeAccess> configs[] = {
+            {BuilderKind::Karras, NodeAccess::Binding},
+            {BuilderKind::Karras, NodeAccess::Address},
+            {BuilderKind::Karras, NodeAccess::SplitBindings},
+            {BuilderKind::SplitList, NodeAccess::Binding}};
+        for (auto [kind, access] : configs) {
+            const char* accessName = access == NodeAccess::Address         ? " (nodes by address)"
+                                     : access == NodeAccess::SplitBindings ? " (nodes in two bindings)"
+                                                                           : "";
+            SCOPED_TRACE(toString(kind) + accessName + ", " + std::to_string(bits) + " bits, " +
+                         std::to_string(n) + " codes");
+            LbvhBuilder& b = builder(kind, bits, access);
             b.reserve(n);
             if (bits == 30) {
                 // 30-bit keys carry their triangle id in the high word (LbvhBuilder::sortedKeys).
