@@ -159,42 +159,62 @@ struct EmbreeResult {
     BvhHost bvh;
 };
 
+// rtcBuildBVH builds of one primitive array, one at a time: the same arguments, array and RTCBVH (whose
+// memory later builds reuse) every time, for buildEmbree's runs and for the runs interleaved with GPU
+// builds.
+class EmbreeBuilds {
+public:
+    EmbreeBuilds(RTCDevice device, const std::vector<Aabb>& boxes, RTCBuildQuality quality)
+        : device_(device), boxes_(boxes), prims_(boxes.size()), bvh_(rtcNewBVH(device)) {
+        args_ = rtcDefaultBuildArguments();
+        args_.buildQuality = quality;
+        args_.maxBranchingFactor = 2;
+        args_.maxDepth = 1024;
+        args_.minLeafSize = 1;
+        args_.maxLeafSize = 1;  // one triangle per leaf, as the LBVH builders
+        args_.bvh = bvh_;
+        args_.primitives = prims_.data();
+        args_.primitiveArrayCapacity = prims_.size();
+        args_.createNode = embreeCreateNode;
+        args_.setNodeChildren = embreeSetChildren;
+        args_.setNodeBounds = embreeSetBounds;
+        args_.createLeaf = embreeCreateLeaf;
+    }
+    ~EmbreeBuilds() { rtcReleaseBVH(bvh_); }
+    EmbreeBuilds(const EmbreeBuilds&) = delete;
+    EmbreeBuilds& operator=(const EmbreeBuilds&) = delete;
+
+    // One build's wall-clock ms. rtcBuildBVH reorders the primitive array, so it is refilled (untimed)
+    // first. The tree stays valid until the next build.
+    double once() {
+        for (size_t i = 0; i < boxes_.size(); ++i)
+            prims_[i] =
+                RTCBuildPrimitive{boxes_[i].lo.x, boxes_[i].lo.y, boxes_[i].lo.z, 0u,
+                                  boxes_[i].hi.x, boxes_[i].hi.y, boxes_[i].hi.z, static_cast<unsigned>(i)};
+        args_.primitiveCount = prims_.size();
+        double ms = wallMs([&] { root_ = rtcBuildBVH(&args_); });
+        if (!root_)
+            throw std::runtime_error("rtcBuildBVH failed: Embree error " +
+                                     std::to_string(rtcGetDeviceError(device_)));
+        return ms;
+    }
+    const EmbreeNode* root() const { return static_cast<const EmbreeNode*>(root_); }
+
+private:
+    RTCDevice device_;
+    const std::vector<Aabb>& boxes_;
+    std::vector<RTCBuildPrimitive> prims_;
+    RTCBVH bvh_;
+    RTCBuildArguments args_;
+    void* root_ = nullptr;
+};
+
 EmbreeResult buildEmbree(RTCDevice device, const std::vector<Aabb>& boxes, RTCBuildQuality quality,
                          const BenchOptions& options) {
-    std::vector<RTCBuildPrimitive> prims(boxes.size());
-    auto fill = [&] {
-        for (size_t i = 0; i < boxes.size(); ++i)
-            prims[i] =
-                RTCBuildPrimitive{boxes[i].lo.x, boxes[i].lo.y, boxes[i].lo.z, 0u,
-                                  boxes[i].hi.x, boxes[i].hi.y, boxes[i].hi.z, static_cast<unsigned>(i)};
-    };
-    RTCBVH bvh = rtcNewBVH(device);
-    RTCBuildArguments args = rtcDefaultBuildArguments();
-    args.buildQuality = quality;
-    args.maxBranchingFactor = 2;
-    args.maxDepth = 1024;
-    args.minLeafSize = 1;
-    args.maxLeafSize = 1;  // one triangle per leaf, as the LBVH builders
-    args.bvh = bvh;
-    args.primitives = prims.data();
-    args.primitiveCount = prims.size();
-    args.primitiveArrayCapacity = prims.size();
-    args.createNode = embreeCreateNode;
-    args.setNodeChildren = embreeSetChildren;
-    args.setNodeBounds = embreeSetBounds;
-    args.createLeaf = embreeCreateLeaf;
+    EmbreeBuilds builds(device, boxes, quality);
     EmbreeResult result;
-    void* root = nullptr;
-    // rtcBuildBVH reorders the primitive array, so it is refilled (untimed) before every build.
-    result.buildMs = medianMs(options.warmup, options.timedRuns(), [&] {
-        fill();
-        return wallMs([&] { root = rtcBuildBVH(&args); });
-    });
-    if (!root)
-        throw std::runtime_error("rtcBuildBVH failed: Embree error " +
-                                 std::to_string(rtcGetDeviceError(device)));
-    result.bvh = convertEmbree(static_cast<const EmbreeNode*>(root), boxes.size());
-    rtcReleaseBVH(bvh);
+    result.buildMs = medianMs(options.warmup, options.timedRuns(), [&] { return builds.once(); });
+    result.bvh = convertEmbree(builds.root(), boxes.size());
     return result;
 }
 
@@ -227,55 +247,6 @@ double embreeSceneBuildMs(RTCDevice device, const BenchScene& s, RTCBuildQuality
         return ms;
     });
 }
-
-// Embree LOW builds one at a time, for interleaving with GPU builds: the same arguments, primitive array
-// and RTCBVH (whose memory later builds reuse, as buildEmbree's timed runs do) every time.
-class EmbreeLowRuns {
-public:
-    EmbreeLowRuns(RTCDevice device, const std::vector<Aabb>& boxes)
-        : device_(device), boxes_(boxes), prims_(boxes.size()), bvh_(rtcNewBVH(device)) {
-        args_ = rtcDefaultBuildArguments();
-        args_.buildQuality = RTC_BUILD_QUALITY_LOW;
-        args_.maxBranchingFactor = 2;
-        args_.maxDepth = 1024;
-        args_.minLeafSize = 1;
-        args_.maxLeafSize = 1;
-        args_.bvh = bvh_;
-        args_.primitives = prims_.data();
-        args_.primitiveCount = prims_.size();
-        args_.primitiveArrayCapacity = prims_.size();
-        args_.createNode = embreeCreateNode;
-        args_.setNodeChildren = embreeSetChildren;
-        args_.setNodeBounds = embreeSetBounds;
-        args_.createLeaf = embreeCreateLeaf;
-        once();  // first-touch of its memory, untimed by the caller
-    }
-    ~EmbreeLowRuns() { rtcReleaseBVH(bvh_); }
-    EmbreeLowRuns(const EmbreeLowRuns&) = delete;
-    EmbreeLowRuns& operator=(const EmbreeLowRuns&) = delete;
-
-    // One build's wall-clock ms (the primitive array, which rtcBuildBVH reorders, refilled untimed).
-    double once() {
-        for (size_t i = 0; i < boxes_.size(); ++i)
-            prims_[i] =
-                RTCBuildPrimitive{boxes_[i].lo.x, boxes_[i].lo.y, boxes_[i].lo.z, 0u,
-                                  boxes_[i].hi.x, boxes_[i].hi.y, boxes_[i].hi.z, static_cast<unsigned>(i)};
-        void* root = nullptr;
-        args_.primitiveCount = prims_.size();
-        double ms = wallMs([&] { root = rtcBuildBVH(&args_); });
-        if (!root)
-            throw std::runtime_error("rtcBuildBVH failed: Embree error " +
-                                     std::to_string(rtcGetDeviceError(device_)));
-        return ms;
-    }
-
-private:
-    RTCDevice device_;
-    const std::vector<Aabb>& boxes_;
-    std::vector<RTCBuildPrimitive> prims_;
-    RTCBVH bvh_;
-    RTCBuildArguments args_;
-};
 
 // ---- the GPU builds ----
 
@@ -385,7 +356,7 @@ private:
 
         GpuSceneGeometry geometry = GpuSceneGeometry::upload(ctx_, s.positions, s.triangles);
         std::optional<GpuSceneGeometry> boxGeometry;  // made when a from-boxes configuration runs
-        std::optional<EmbreeLowRuns> embreeRuns;      // made when a karras configuration runs
+        std::optional<EmbreeBuilds> embreeRuns;       // made when a karras configuration runs
         // karras30-box: the seed's box-shaped lattice, to show what cubic cells buy. karras30-from-boxes:
         // built from the same primitive boxes Embree's rtcBuildBVH is given (GpuSceneGeometry::fromBoxes),
         // so the build gathers no vertices, as Embree's does not; the others build from the triangles.
@@ -419,7 +390,10 @@ private:
                 // karras builds get Embree LOW interleaved run by run: the comparison.
                 std::function<double()> interleaved;
                 if (o.builder == BuilderKind::Karras) {
-                    if (!embreeRuns) embreeRuns.emplace(device_, boxes);
+                    if (!embreeRuns) {
+                        embreeRuns.emplace(device_, boxes, RTC_BUILD_QUALITY_LOW);
+                        embreeRuns->once();  // first-touch of its memory, untimed
+                    }
                     interleaved = [&] { return embreeRuns->once(); };
                 }
                 g = buildGpu(ctx_, config.fromBoxes ? *boxGeometry : geometry, o, options_, interleaved);
