@@ -16,7 +16,6 @@ class Context;
 struct MortonHistogramFusion {
     uint32_t buckets = 0;
     uint32_t subgroupsPerWorkgroup = 1;
-    bool operator==(const MortonHistogramFusion&) const = default;
 };
 
 class MortonCodesPass {
@@ -25,7 +24,6 @@ public:
     MortonCodesPass(const Context& ctx, uint32_t mortonBits, bool boxPairs = false,
                     const MortonHistogramFusion& fusion = {});
     bool boxPairs() const { return boxPairs_; }
-    const MortonHistogramFusion& fusion() const { return fusion_; }
     // Binds, pushes and dispatches one thread per triangle (with a fusion, one subgroup per chunk of
     // push.chunkRows rows); the caller owns the buffers, the barriers and the timing scope.
     // `geometry` is a GpuSceneGeometry::texels set (engine/bvh/gpu_scene_geometry.h).

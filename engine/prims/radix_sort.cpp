@@ -100,8 +100,10 @@ RadixSortResult RadixSort::record(CommandRecorder& rec, const RadixSortBuffers& 
                                   uint32_t keyBits, ElementCount count, DeviceSpan scratch,
                                   bool firstHistogramRecorded) const {
     requireCount(count, "RadixSort");
-    if (firstHistogramRecorded && count.onDevice())
-        throw std::logic_error("RadixSort: a first histogram recorded by the caller needs a host count");
+    if (firstHistogramRecorded && (count.onDevice() || keyBits < digitBits_))
+        throw std::logic_error(
+            "RadixSort: a first histogram recorded by the caller needs a host count and "
+            "a full first digit");
     const uint32_t keyWords = static_cast<uint32_t>(width);
     if (keyBits > 32 * keyWords)
         throw std::logic_error("RadixSort: " + std::to_string(keyBits) + " key bits in " +

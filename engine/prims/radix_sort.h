@@ -79,7 +79,8 @@ public:
     // firstHistogramRecorded: the caller has already written the first pass's digit counts into
     // histogram(scratch), as prims/radix_histogram would (chunks of chunkSizeFor(count) keys,
     // subgroupsPerWorkgroup() per work-group, counts[d * chunks + c] for the keys' low digitBits() bits)
-    // with a barrier after; host counts only. bvh/morton does this (shaders/bvh/morton_codes.comp).
+    // with a barrier after; host counts and keyBits >= digitBits() only. bvh/morton does this
+    // (shaders/bvh/morton_codes.comp).
     RadixSortResult record(CommandRecorder& rec, const RadixSortBuffers& buffers, KeyWidth width,
                            uint32_t keyBits, ElementCount count, DeviceSpan scratch,
                            bool firstHistogramRecorded = false) const;

@@ -20,9 +20,9 @@
 // Contract: reads keys[n] (sorted), the geometry texels, for 63-bit codes primIds, header.rootSplit
 // (lbvh_root.comp); visitWords[n - 1] zeroed by the caller (scratch); writes every child slot of
 // nodes[n - 1], for 30-bit codes primIds[n] (from the keys), with spec constant 6 parents[1 .. n - 2]
-// (bvh_node.h ids; the root's is lbvh_root's), header.treeHeight, and with spec constant 4 keep[n - 1] and ranges[n - 1] for
-// bvh/collapse. Runs only for n >= 2. Set 1 binding 0 is the node array pc.nodes points at (see
-// kSlotsThroughBinding).
+// (bvh_node.h ids; the root's is lbvh_root's), header.treeHeight, and with spec constant 4 keep[n - 1]
+// and ranges[n - 1] for bvh/collapse. Runs only for n >= 2. Set 1 bindings 0 and 1 are the node array
+// pc.nodes points at (see kSlotsThroughBinding and kSlotsPerBinding).
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_shuffle : require
 #extension GL_EXT_control_flow_attributes : require
@@ -48,8 +48,9 @@ layout(constant_id = 4) const bool kCollapse = false;
 // whole node array, rather than through pc.nodes. llvmpipe makes every buffer-reference access one loop
 // over the lanes per component, but a descriptor-bound storage-buffer access one loop for all its
 // components: a slot's 32 bytes are one u64vec4 instead of four 64-bit words, and spheres-1M bvh/hierarchy
-// went from 46 to 37 ms (docs/bvh.md, "Round 3"). False when the node array is larger than the device's
-// maxStorageBufferRange (lavapipe: 128 MiB, about 2M triangles); the binding then covers a prefix, unused.
+// went from 46 to 37 ms (docs/bvh.md, "Round 3"). False when the node array is larger than two of the
+// device's maxStorageBufferRange (lavapipe: 128 MiB each, about 4M triangles in all); the bindings then
+// cover a prefix, unused.
 layout(constant_id = 5) const bool kSlotsThroughBinding = true;
 // Specialization constant 6: write parents[] (BuildOptions::parentLinks, or --max-leaf-size > 1 for
 // bvh/collapse). Their store was about 8 % of spheres-1M's bvh/hierarchy, and nothing else reads them.
@@ -224,7 +225,7 @@ void main() {
             nextHeadLo = pick ? sourceLo : nextHeadLo;
             nextHeadHi = pick ? sourceHi : nextHeadHi;
         }
-        bool merge = head && isLeft && lane + size < gl_SubgroupSize && ((nextInfo & 1u) != 0u);
+        bool merge = head && isLeft && lane + size < gl_SubgroupSize && (nextInfo & 1u) != 0u;
         // A right-child head is taken when the head `size` lanes before it merges.
         uint mergeSize = merge ? size : 0u;
         bool taken = false;

@@ -6,7 +6,7 @@
 // Key layout (lib/morton.glsl, mortonLoadKey): 30-bit codes travel as one uint64_t per triangle, code in
 // the low word and triangle id in the high one, so the sort is keys-only and reads and writes one 8-byte
 // word per pair; 63-bit codes fill their own uint64_t and the ids go to primIds as the sort's values.
-// Specialization constant 3 (lib/geometry_texels.glsl): the geometry is GpuSceneGeometry::fromBoxes'.
+// Specialization constant 3 (lib/geometry_texels.glsl): box-pair geometry (GpuSceneGeometry::fromBoxes).
 // Contract: reads the geometry texels and header's scene box (after bvh/bounds); writes keys[i], and for
 // 63-bit codes primIds[i] = i.
 #extension GL_GOOGLE_include_directive : require

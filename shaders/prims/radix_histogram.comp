@@ -1,9 +1,9 @@
 #version 460
 // Upsweep of one LSD radix-sort pass (reduce-then-scan: Merrill & Grimshaw, "High Performance and Scalable
 // Radix Sorting", 2011, sec. 4; no work-group ever waits for another, as lavapipe requires).
-// The unit of work is a chunk: pc.chunkRows rows of kSubgroupSize consecutive keys owned by one subgroup, so a
-// subgroup never synchronizes with the others in its workgroup (kSubgroups independent chunks share a
-// dispatch). Each subgroup counts its chunk's digits with shared-memory atomics in its own 256 counters.
+// The unit of work is a chunk: pc.chunkRows rows of kSubgroupSize consecutive keys owned by one subgroup,
+// so a subgroup never synchronizes with the others in its workgroup (kSubgroups independent chunks share
+// a dispatch). Each subgroup counts its chunk's digits with shared-memory atomics in its own 256 counters.
 // Contract: reads keysIn[0 .. n); writes histogram[d * chunkCount + c] for every digit d and chunk c.
 #extension GL_GOOGLE_include_directive : require
 #include "shared/prims.h"

@@ -441,6 +441,16 @@ TEST_F(PrimsSortTest, RejectsBadOptionsAndSpans) {
                  std::logic_error);
     EXPECT_THROW(sort.record(rec, buffers, KeyWidth::Bits32, 33, ElementCount::fromHost(4), scratch),
                  std::logic_error);
+    // A first histogram recorded by the caller: only for a host count and a full first digit.
+    Buffer keys(ctx(), 4000, MemoryUsage::DeviceLocal, "test/sort-keys");
+    RadixSortBuffers keysOnly{keys, {}, keys, {}};
+    EXPECT_THROW(sort.record(rec, keysOnly, KeyWidth::Bits32, sort.digitBits() - 1,
+                             ElementCount::fromHost(1000), scratch, /* firstHistogramRecorded = */ true),
+                 std::logic_error);
+    EXPECT_THROW(
+        sort.record(rec, keysOnly, KeyWidth::Bits32, 32, ElementCount::fromDevice(keys.address(), 1000),
+                    scratch, /* firstHistogramRecorded = */ true),
+        std::logic_error);
 }
 
 TEST_F(PrimsSortTest, Large32BitSort) {
