@@ -20,6 +20,7 @@
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <stdexcept>
 #include <thread>
 #include <vector>
@@ -236,7 +237,9 @@ public:
             " runs after " + std::to_string(options_.warmup) +
             " warm-up, on the GPU LBVH and on the CPU binned-SAH tree; Embree 3: wall clock, same "
             "rays, same run, its own BVH. Ratio = ours / baseline (goal on lavapipe: >= 0.5 against "
-            "rtcIntersect1 on 2 threads).");
+            "rtcIntersect1 on 2 threads); '... speed-vs-...-paired' is that ratio from runs of ours and "
+            "Embree's alternating one by one (median of Embree ms / ours), the figure to trust on a machine "
+            "whose speed drifts.");
         std::vector<std::string> names = options_.quick && !benchScenesChosen()
                                              ? std::vector<std::string>{"chinesedragon", "sampleroom"}
                                              : std::vector<std::string>{};
@@ -303,10 +306,10 @@ private:
         for (const RaySet* set : {&primary, &diffuse, &shadow}) {
             if (set->rays.empty()) continue;
             EmbreeResults e = timeEmbree(*set, embree);
-            benchSet(name + "/" + set->name + " lbvh" + tris, *set, lbvh, e, optionsFor(lbvh),
+            benchSet(name + "/" + set->name + " lbvh" + tris, *set, lbvh, embree, e, optionsFor(lbvh),
                      !options_.quick);
-            benchSet(name + "/" + set->name + " ploc" + tris, *set, ploc, e, optionsFor(ploc), false);
-            benchSet(name + "/" + set->name + " sah" + tris, *set, sah, e, optionsFor(sah), false);
+            benchSet(name + "/" + set->name + " ploc" + tris, *set, ploc, embree, e, optionsFor(ploc), false);
+            benchSet(name + "/" + set->name + " sah" + tris, *set, sah, embree, e, optionsFor(sah), false);
         }
     }
 
@@ -321,16 +324,60 @@ private:
                         [&] { return wallMs([&] { parallelChunks(n, threads, fn); }); });
     }
 
+    // One kernel configuration, built once: each call traces the set once and returns the dispatch's GPU
+    // ms, leaving the results in `results`.
+    std::function<double()> ourRun(const RaySet& set, const TraceGeometry& geometry,
+                                   const TracePassOptions& passOptions, Buffer& rays, Buffer& results) {
+        TraceLaunch launch{&rays, &results, static_cast<uint32_t>(set.rays.size())};
+        TraceGeometryView view = geometry.view();
+        if (set.shadow) {
+            auto pass = std::make_shared<TraceAnyPass>(ctx_, passOptions);
+            return [this, pass, view, launch] {
+                pass->record(rec_, view, launch);
+                return submitAndTime(rec_, "trace/any");
+            };
+        }
+        auto pass = std::make_shared<TraceClosestPass>(ctx_, passOptions);
+        return [this, pass, view, launch] {
+            pass->record(rec_, view, launch);
+            return submitAndTime(rec_, "trace/closest");
+        };
+    }
+
     // Times one kernel configuration; returns ms and leaves the results in `results`.
     double timeOurs(const RaySet& set, const TraceGeometry& geometry, const TracePassOptions& passOptions,
                     Buffer& rays, Buffer& results) {
-        TraceLaunch launch{&rays, &results, static_cast<uint32_t>(set.rays.size())};
-        if (set.shadow) {
-            TraceAnyPass pass(ctx_, passOptions);
-            return gpuMedian([&] { pass.record(rec_, geometry.view(), launch); }, "trace/any");
+        return medianMs(options_.warmup, options_.timedRuns(),
+                        ourRun(set, geometry, passOptions, rays, results));
+    }
+
+    // Our rate over Embree's rtcIntersect1 / rtcOccluded1 on 2 threads from runs that alternate one by one:
+    // the median of Embree ms / our ms over the pairs. This VM's speed drifts by 20-40 % within minutes, so
+    // two medians taken seconds apart (the Mrays/s figures) can be that far off the ratio of the two.
+    double pairedSpeedRatio(const RaySet& set, const TraceGeometry& geometry,
+                            const TracePassOptions& passOptions, Buffer& rays, Buffer& results,
+                            const EmbreeScene& embree) {
+        const size_t n = set.rays.size();
+        std::vector<gpu::Hit> hits(set.shadow ? 0 : n);
+        std::vector<uint32_t> occluded(set.shadow ? n : 0);
+        auto embreeOnce = [&] {
+            return wallMs([&] {
+                parallelChunks(n, 2, [&](size_t b, size_t e) {
+                    if (set.shadow)
+                        embree.occluded1(set.rays, occluded, b, e);
+                    else
+                        embree.intersect1(set.rays, hits, b, e);
+                });
+            });
+        };
+        std::function<double()> oursOnce = ourRun(set, geometry, passOptions, rays, results);
+        for (uint32_t i = 0; i < options_.warmup; ++i) oursOnce(), embreeOnce();
+        std::vector<double> ratios;
+        for (uint32_t i = 0; i < std::max(options_.timedRuns(), 1u); ++i) {
+            double ours = oursOnce();
+            ratios.push_back(embreeOnce() / ours);
         }
-        TraceClosestPass pass(ctx_, passOptions);
-        return gpuMedian([&] { pass.record(rec_, geometry.view(), launch); }, "trace/closest");
+        return median(ratios);
     }
 
     trace::TraceStatsSummary statistics(const RaySet& set, const TraceGeometry& geometry,
@@ -414,7 +461,8 @@ private:
     // Our figures for one ray set on one tree: Mrays/s against every Embree variant, agreement, and the
     // statistics run. `full`: also the loop-structure sweep (without --quick).
     void benchSet(const std::string& caseName, const RaySet& set, const TraceGeometry& geometry,
-                  const EmbreeResults& e, const TracePassOptions& passOptions, bool full) {
+                  const EmbreeScene& embree, const EmbreeResults& e, const TracePassOptions& passOptions,
+                  bool full) {
         const size_t n = set.rays.size();
         Buffer rays(ctx_, n * sizeof(gpu::Ray), MemoryUsage::DeviceLocal, "bench/rays");
         rays.upload(set.rays);
@@ -425,6 +473,11 @@ private:
             reporter_.report({caseName, n, "Mrays/s", ours, e.names[v], e.mrays[v],
                               v == 1 ? (goal ? "goal >= 0.5x met" : "goal >= 0.5x missed") : ""});
         checkAgreement(caseName, set, results, e.hits, e.occluded);
+        double paired = pairedSpeedRatio(set, geometry, passOptions, rays, results, embree);
+        reporter_.report({caseName + " speed-vs-" + std::string(e.names[1]) + "-paired", n, "x", paired, "",
+                          0,
+                          std::string("median over alternating runs of Embree ms / ours; ") +
+                              (paired >= 0.5 ? "goal >= 0.5 met" : "goal >= 0.5 missed")});
 
         uint32_t truncated = 0;
         trace::TraceStatsSummary s = statistics(set, geometry, passOptions, rays, results, truncated);
