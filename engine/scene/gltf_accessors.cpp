@@ -157,7 +157,9 @@ void readRun(const AccessorView& view, float* out) {
 }
 
 void readDense(const AccessorView& view, float* out) {
-    if (view.data == nullptr) return;  // the caller zero-filled
+    // No data: the caller zero-filled. No elements: `out` may be an empty vector's null data(), which
+    // memcpy must not be given even for 0 bytes (found by tools/fuzz.sh).
+    if (view.data == nullptr || view.count == 0) return;
     switch (view.componentType) {
         case TINYGLTF_COMPONENT_TYPE_BYTE:
             readRun<int8_t>(view, out);

@@ -136,6 +136,19 @@ TEST(GltfLoaderHostile, AHugeCountWithoutDataIsRefusedBeforeAllocating) {
     expectBuiltError(b, {"accessor 0", "without a bufferView exceeds the file's data"});
 }
 
+// A primitive whose POSITION accessor holds no elements has no triangles; the rest of the file loads.
+// Reading it once passed an empty vector's null data() to memcpy (UBSan, found by tools/fuzz.sh).
+TEST(GltfLoaderHostile, AnAccessorWithoutElementsAddsNothing) {
+    GltfBuilder b;
+    const int view = b.addBufferView(b.addBytes(kTriangle.data(), 36), 36);
+    const int empty = b.addAccessor(view, rt::test::kFloat, 0, "VEC3");
+    const int mesh = b.addTriangleMesh(kTriangle, {0, 1, 2});
+    b.json()["meshes"][mesh]["primitives"].push_back(GltfBuilder::primitive({{"POSITION", empty}}));
+    b.addScene({b.addNode({{"mesh", mesh}})});
+    Scene scene = rt::test::loadBuilt(b);
+    EXPECT_EQ(scene.triangles.size(), 1u);
+}
+
 TEST(GltfLoaderHostile, IndexOutOfRange) {
     GltfBuilder b;
     b.addScene({b.addNode({{"mesh", b.addTriangleMesh(kTriangle, {0, 1, 90000})}})});
