@@ -313,12 +313,6 @@ private:
         }
     }
 
-    double gpuMedian(const std::function<void()>& record, const char* scope) {
-        return medianMs(options_.warmup, options_.timedRuns(), [&] {
-            record();
-            return submitAndTime(rec_, scope);
-        });
-    }
     double embreeMedian(size_t n, uint32_t threads, const std::function<void(size_t, size_t)>& fn) {
         return medianMs(options_.warmup, options_.timedRuns(),
                         [&] { return wallMs([&] { parallelChunks(n, threads, fn); }); });
