@@ -34,6 +34,7 @@
 #include "engine/passes/trace_gather_pass.h"
 #include "engine/scene/gltf_loader.h"
 #include "engine/stats/stage_times.h"
+#include "engine/trace/ray_buffer.h"
 #include "engine/trace/ray_sets.h"
 #include "engine/trace/trace_geometry.h"
 #include "engine/trace/trace_stats.h"
@@ -321,7 +322,8 @@ private:
     // One kernel configuration, built once: each call traces the set once and returns the dispatch's GPU
     // ms, leaving the results in `results`.
     std::function<double()> ourRun(const RaySet& set, const TraceGeometry& geometry,
-                                   const TracePassOptions& passOptions, Buffer& rays, Buffer& results) {
+                                   const TracePassOptions& passOptions, const RayBuffer& rays,
+                                   Buffer& results) {
         TraceLaunch launch{&rays, &results, static_cast<uint32_t>(set.rays.size())};
         TraceGeometryView view = geometry.view();
         if (set.shadow) {
@@ -340,7 +342,7 @@ private:
 
     // Times one kernel configuration; returns ms and leaves the results in `results`.
     double timeOurs(const RaySet& set, const TraceGeometry& geometry, const TracePassOptions& passOptions,
-                    Buffer& rays, Buffer& results) {
+                    const RayBuffer& rays, Buffer& results) {
         return medianMs(options_.warmup, options_.timedRuns(),
                         ourRun(set, geometry, passOptions, rays, results));
     }
@@ -349,7 +351,7 @@ private:
     // the median of Embree ms / our ms over the pairs. This VM's speed drifts by 20-40 % within minutes, so
     // two medians taken seconds apart (the Mrays/s figures) can be that far off the ratio of the two.
     double pairedSpeedRatio(const RaySet& set, const TraceGeometry& geometry,
-                            const TracePassOptions& passOptions, Buffer& rays, Buffer& results,
+                            const TracePassOptions& passOptions, const RayBuffer& rays, Buffer& results,
                             const EmbreeScene& embree) {
         const size_t n = set.rays.size();
         std::vector<gpu::Hit> hits(set.shadow ? 0 : n);
@@ -375,7 +377,7 @@ private:
     }
 
     trace::TraceStatsSummary statistics(const RaySet& set, const TraceGeometry& geometry,
-                                        TracePassOptions passOptions, Buffer& rays, Buffer& results,
+                                        TracePassOptions passOptions, const RayBuffer& rays, Buffer& results,
                                         uint32_t& truncated) {
         uint32_t n = static_cast<uint32_t>(set.rays.size());
         passOptions.statistics = true;
@@ -458,7 +460,7 @@ private:
                   const EmbreeScene& embree, const EmbreeResults& e, const TracePassOptions& passOptions,
                   bool full) {
         const size_t n = set.rays.size();
-        Buffer rays(ctx_, n * sizeof(gpu::Ray), MemoryUsage::DeviceLocal, "bench/rays");
+        RayBuffer rays(ctx_, static_cast<uint32_t>(n), "bench/rays");
         rays.upload(set.rays);
         Buffer results(ctx_, n * sizeof(gpu::Hit), MemoryUsage::DeviceLocal, "bench/results");
         double ours = double(n) / (timeOurs(set, geometry, passOptions, rays, results) * 1e3);

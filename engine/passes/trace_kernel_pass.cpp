@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "engine/trace/ray_buffer.h"
 #include "engine/vk/buffer.h"
 #include "engine/vk/command_recorder.h"
 #include "engine/vk/context.h"
@@ -33,6 +34,7 @@ uint32_t traceGroupStatsCount(const Context& ctx, uint32_t rayCount) {
 TraceKernelPass::TraceKernelPass(const Context& ctx, const std::string& shader, uint32_t resultBytes,
                                  const TracePassOptions& options)
     : layoutSet_(ctx, traceGeometryBindings(), shader + "/layout"),
+      rayLayoutSet_(ctx, traceRayBindings(), shader + "/ray-layout"),
       options_(options),
       resultBytes_(resultBytes),
       shader_(shader) {
@@ -72,7 +74,7 @@ TraceKernelPass::TraceKernelPass(const Context& ctx, const std::string& shader, 
                                                   sizeof(gpu::TracePush),
                                                   {memoryEntries, options.statistics ? 1u : 0u, options.loop,
                                                    std::max(packetRegisters, 1u)},
-                                                  {layoutSet_.layout()}});
+                                                  {layoutSet_.layout(), rayLayoutSet_.layout()}});
 }
 
 void TraceKernelPass::record(CommandRecorder& rec, const TraceGeometryView& geometry,
@@ -83,10 +85,12 @@ void TraceKernelPass::record(CommandRecorder& rec, const TraceGeometryView& geom
                                " stack entries, the pass was built with " +
                                std::to_string(options_.stackEntries));
     uint64_t n = launch.rayCount;
-    requireBytes(launch.rays, n * sizeof(gpu::Ray), "rays", shader_);
+    if (!launch.rays) throw std::logic_error(shader_ + ": no rays");
+    if (launch.rays->capacity() < n)
+        throw std::logic_error(shader_ + ": ray buffer '" + launch.rays->buffer().name() + "' holds " +
+                               std::to_string(launch.rays->capacity()) + " rays, needs " + std::to_string(n));
     requireBytes(launch.results, n * resultBytes_, "results", shader_);
     gpu::TracePush push{};
-    push.rays = launch.rays->address();
     push.hits = launch.results->address();
     if (launch.deviceRayCount) {
         requireBytes(launch.deviceRayCount, launch.deviceRayCountOffset + 4, "ray count", shader_);
@@ -113,6 +117,7 @@ void TraceKernelPass::record(CommandRecorder& rec, const TraceGeometryView& geom
     auto scope = rec.scope(scopeName);
     rec.bind(pipeline_);
     rec.bindSet(geometry.set);
+    rec.bindSet(launch.rays->set(), gpu::kTraceSetRays);
     rec.push(push);
     rec.dispatchGroups(groups);
 }

@@ -17,6 +17,7 @@ namespace rt {
 
 class Buffer;
 class CommandRecorder;
+class RayBuffer;
 class Context;
 
 // The loop structure the trace kernels use unless told otherwise, chosen by measurement on lavapipe
@@ -50,7 +51,7 @@ struct TraceGeometryView {
 std::vector<BindingDesc> traceGeometryBindings();
 
 struct TraceLaunch {
-    const Buffer* rays = nullptr;            // rayCount gpu::Ray
+    const RayBuffer* rays = nullptr;         // rayCount gpu::Ray (set 1 of the kernels)
     Buffer* results = nullptr;               // closest: rayCount gpu::Hit; any: rayCount uint
     uint32_t rayCount = 0;                   // threads dispatched; with deviceRayCount, the queue's capacity
     const Buffer* deviceRayCount = nullptr;  // optional: a uint on the GPU, the rays actually traced
@@ -76,6 +77,7 @@ public:
 
 private:
     BindingSet layoutSet_;  // owns the set layout the pipeline is built with (sets are compatible by layout)
+    BindingSet rayLayoutSet_;  // the same for set 1, a RayBuffer's
     ComputePipeline pipeline_;
     TracePassOptions options_;
     uint32_t resultBytes_;

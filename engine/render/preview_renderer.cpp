@@ -14,6 +14,7 @@
 #include "engine/passes/trace_gather_pass.h"
 #include "engine/scene/scene.h"
 #include "engine/stats/stage_times.h"
+#include "engine/trace/ray_buffer.h"
 #include "engine/trace/trace_geometry.h"
 #include "engine/vk/buffer.h"
 #include "engine/vk/command_recorder.h"
@@ -67,7 +68,7 @@ RgbaImage PreviewRenderer::render(const scene::Scene& scene, const PreviewSettin
     if (times) times->add("scene/upload", msSince(uploadStart), "host");
 
     const uint64_t pixels = static_cast<uint64_t>(settings.width) * settings.height;
-    Buffer rays(ctx, pixels * sizeof(gpu::Ray), MemoryUsage::DeviceLocal, "frame/rays");
+    RayBuffer rays(ctx, static_cast<uint32_t>(pixels), "frame/rays");
     Buffer hits(ctx, pixels * sizeof(gpu::Hit), MemoryUsage::DeviceLocal, "frame/hits");
     Buffer image(ctx, pixels * 16, MemoryUsage::DeviceLocal, "frame/image");
 
@@ -85,7 +86,7 @@ RgbaImage PreviewRenderer::render(const scene::Scene& scene, const PreviewSettin
     }
 
     gpu::PreviewShadePush shadePush{};
-    shadePush.rays = rays.address();
+    shadePush.rays = rays.buffer().address();
     shadePush.hits = hits.address();
     shadePush.normals = normalBuffer.address();
     shadePush.triangles = geometry.triangles.address();
@@ -104,7 +105,8 @@ RgbaImage PreviewRenderer::render(const scene::Scene& scene, const PreviewSettin
         rec.fill(image, 0);
         rec.barrier();
         for (uint32_t s = 0; s < settings.samplesPerPixel; ++s) {
-            impl_->cameraRays.record(rec, scene.camera, rays, settings.width, settings.height, s, settings.seed);
+            impl_->cameraRays.record(rec, scene.camera, rays.buffer(), settings.width, settings.height, s,
+                                     settings.seed);
             rec.barrier();
             impl_->trace->record(rec, traceGeometry.view(), launch);
             rec.barrier();

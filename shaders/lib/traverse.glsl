@@ -64,6 +64,10 @@
 #endif
 layout(set = RT_TRACE_SET, binding = 0) uniform samplerBuffer traceNodes;      // kTraceBindingNodes
 layout(set = RT_TRACE_SET, binding = 1) uniform samplerBuffer traceTriangles;  // kTraceBindingTriangles
+#ifndef RT_TRACE_RAY_SET
+#define RT_TRACE_RAY_SET 1
+#endif
+layout(set = RT_TRACE_RAY_SET, binding = 0) uniform usamplerBuffer traceRays;  // kTraceBindingRays
 
 layout(constant_id = 2) const uint kTraceStackSize = 56;      // kTraceSpecStackSize: shared entries per lane
 layout(constant_id = 3) const bool kTraceStatistics = false;  // kTraceSpecStatistics
@@ -413,6 +417,13 @@ Hit traceClosestHit(Ray ray, bool valid, uint root, inout TraceCounters c, out b
 uint traceAnyHit(Ray ray, bool valid, uint root, inout TraceCounters c, out bool truncated) {
     if (kTraceLoop == kTraceLoopPacket) return tracePacket(ray, valid, root, true, c, truncated).triangle;
     return traceRay(ray, valid, root, true, c, truncated).triangle;
+}
+
+// Ray i of the batch (engine/trace/ray_buffer.h: two texels per ray, which lavapipe gathers faster than it
+// loads a buffer reference's four 64-bit words).
+Ray traceLoadRay(uint i) {
+    int texel = int(i * kTraceTexelsPerRay);
+    return Ray(uintBitsToFloat(texelFetch(traceRays, texel)), uintBitsToFloat(texelFetch(traceRays, texel + 1)));
 }
 
 // The ray this invocation traces: its work-group's block in the interleaved order of TracePush.

@@ -35,14 +35,8 @@ layout(buffer_reference, scalar, buffer_reference_align = 16) buffer HitArray { 
 layout(buffer_reference, std430, buffer_reference_align = 16) buffer RayWords64 { uint64_t v[]; };
 
 // Ray i and hit i as 64-bit words: llvmpipe runs every component of a buffer access as its own loop over
-// the lanes, so a ray costs 4 such loops instead of 8 and a hit 2 instead of 4 (the trace kernels' only
-// buffer traffic besides their texel fetches, and the camera pass's output).
-Ray loadRayWords(uint64_t rays, uint i) {
-    RayWords64 w = RayWords64(rays);
-    uvec2 a = unpackUint2x32(w.v[4u * i]), b = unpackUint2x32(w.v[4u * i + 1u]);
-    uvec2 c = unpackUint2x32(w.v[4u * i + 2u]), d = unpackUint2x32(w.v[4u * i + 3u]);
-    return Ray(uintBitsToFloat(uvec4(a, b)), uintBitsToFloat(uvec4(c, d)));
-}
+// the lanes, so a ray costs 4 such loops instead of 8 and a hit 2 instead of 4 (the camera pass's output
+// and the trace kernels' hits; the trace kernels read rays as texels, lib/traverse.glsl traceLoadRay).
 
 void storeRayWords(uint64_t rays, uint i, Ray ray) {
     RayWords64 w = RayWords64(rays);

@@ -9,6 +9,9 @@
 //       texel 3s + 1: v1.xyz, w = uintBitsToFloat(flags, kTraceTriangle* bits)
 //       texel 3s + 2: v2.xyz, w = 0
 //   so a leaf's triangles are contiguous and a hit names its triangle without reading primIndices.
+// The rays, a second set (engine/trace/ray_buffer.h), are read the same way:
+//   set kTraceSetRays, binding kTraceBindingRays  Ray i of shaders/shared/ray.h as RGBA32UI texels 2i
+//                                                  (originTMin) and 2i + 1 (directionTMax), bit for bit
 #ifndef RT_SHARED_TRACE_H
 #define RT_SHARED_TRACE_H
 #include "prelude.h"
@@ -21,6 +24,9 @@ RT_GPU_CONST kTraceBindingNodes = 0u;
 RT_GPU_CONST kTraceBindingTriangles = 1u;
 RT_GPU_CONST kTraceTexelsPerNode = 4u;
 RT_GPU_CONST kTraceTexelsPerTriangle = 3u;
+RT_GPU_CONST kTraceSetRays = 1u;
+RT_GPU_CONST kTraceBindingRays = 0u;
+RT_GPU_CONST kTraceTexelsPerRay = 2u;
 
 // Triangle flag bits (texel 3s + 1, w). Alpha-masked triangles are hits only where the including shader's
 // alpha hook (RT_TRACE_ALPHA_HOOK, see lib/traverse.glsl) accepts them; without a hook they are opaque.
@@ -44,7 +50,6 @@ RT_GPU_CONST kTraceSpecPacketRegisters = 5u;  // packet loop: stack registers pe
 
 // One push block for the closest-hit and the any-hit kernel.
 struct TracePush {
-    RtDeviceAddress rays;        // Ray per ray
     RtDeviceAddress hits;        // closest: Hit per ray; any: uint per ray, an occluder's triangle id or kHitMiss
     RtDeviceAddress rayCountAddress;  // 0: trace rayCount rays; else a uint on the GPU (a ray queue's size),
                                       // clamped to rayCount, the number of threads dispatched
@@ -89,7 +94,7 @@ struct TraceGatherPush {
 RT_GPU_END
 
 #ifdef __cplusplus
-static_assert(sizeof(rt::gpu::TracePush) == 64);
+static_assert(sizeof(rt::gpu::TracePush) == 56);
 static_assert(sizeof(rt::gpu::TraceRayStats) == 16);
 static_assert(sizeof(rt::gpu::TraceGroupStats) == 16);
 static_assert(sizeof(rt::gpu::TraceGatherPush) == 32);

@@ -17,7 +17,7 @@ void main() {
     TraceCounters c = traceCountersZero();
     bool valid = i < pc.rayCount;
     Ray ray = Ray(vec4(0.0), vec4(0.0, 0.0, 1.0, 0.0));
-    if (valid) ray = RayArray(pc.rays).v[i];
+    if (valid) ray = traceLoadRay(i);
     bool truncated;
     Hit result = traceClosestHit(ray, valid, pc.rootIndex, c, truncated);
     if (valid) {

@@ -16,7 +16,7 @@ void main() {
     TraceCounters c = traceCountersZero();
     bool valid = i < count;
     Ray ray = Ray(vec4(0.0), vec4(0.0, 0.0, 1.0, 0.0));
-    if (valid) ray = loadRayWords(pc.rays, i);
+    if (valid) ray = traceLoadRay(i);
     bool truncated;
     uint occluder = traceAnyHit(ray, valid, pc.rootIndex, c, truncated);
     if (valid) {

@@ -1,7 +1,7 @@
 #version 460
 // Closest hit for a batch of rays: hits[i] = the nearest triangle that rays[i] hits (lib/traverse.glsl).
-// Contract: reads rays[0 .. count), writes hits[0 .. count) once each, where count = pc.rayCount or the
-// GPU-side count at pc.rayCountAddress (clamped to pc.rayCount, the threads dispatched). With statistics
+// Contract: reads rays[0 .. count) (set 1, a RayBuffer), writes hits[0 .. count) once each, where count =
+// pc.rayCount or the GPU-side count at pc.rayCountAddress (clamped to pc.rayCount, the threads dispatched). With statistics
 // on (specialization constant 3) also writes rayStats[i] and one TraceGroupStats per subgroup.
 #extension GL_GOOGLE_include_directive : require
 #include "shared/trace.h"
@@ -17,7 +17,7 @@ void main() {
     TraceCounters c = traceCountersZero();
     bool valid = i < count;
     Ray ray = Ray(vec4(0.0), vec4(0.0, 0.0, 1.0, 0.0));
-    if (valid) ray = loadRayWords(pc.rays, i);
+    if (valid) ray = traceLoadRay(i);
     bool truncated;
     Hit hit = traceClosestHit(ray, valid, pc.rootIndex, c, truncated);
     if (valid) {

@@ -11,6 +11,7 @@
 #include "engine/bvh/gpu_scene_geometry.h"
 #include "engine/passes/trace_closest_pass.h"
 #include "engine/passes/trace_gather_pass.h"
+#include "engine/trace/ray_buffer.h"
 #include "engine/trace/trace_stats.h"
 #include "engine/vk/buffer.h"
 #include "engine/vk/command_recorder.h"
@@ -211,7 +212,7 @@ TEST_F(TraceRobustnessTest, AlphaHookDecidesMaskedTrianglesOnly) {
     std::vector<gpu::Hit> want = test::bruteForceClosestAll(mesh, rays, &alpha);
 
     uint32_t n = static_cast<uint32_t>(rays.size());
-    Buffer rayBuffer(ctx(), rays.size() * sizeof(gpu::Ray), MemoryUsage::DeviceLocal, "test/alpha-rays");
+    RayBuffer rayBuffer(ctx(), n, "test/alpha-rays");
     rayBuffer.upload(rays);
     Buffer hits(ctx(), n * sizeof(gpu::Hit), MemoryUsage::DeviceLocal, "test/alpha-hits");
     Buffer occluders(ctx(), n * 4, MemoryUsage::DeviceLocal, "test/alpha-occluders");
@@ -282,7 +283,7 @@ TEST_F(TraceRobustnessTest, RayCountFromTheGpuLimitsTheRaysTraced) {
     TestMesh mesh = test::makeRandomTriangles(500, 0.1f, 6);
     TraceGeometry geometry = test::makeGeometry(ctx(), mesh, test::buildMedianBvh(mesh, 2));
     std::vector<gpu::Ray> rays = test::makeRandomRays(300, glm::vec3(0.0f), glm::vec3(1.0f), 13);
-    Buffer rayBuffer(ctx(), rays.size() * sizeof(gpu::Ray), MemoryUsage::DeviceLocal, "test/queue-rays");
+    RayBuffer rayBuffer(ctx(), static_cast<uint32_t>(rays.size()), "test/queue-rays");
     rayBuffer.upload(rays);
     Buffer hits(ctx(), rays.size() * sizeof(gpu::Hit), MemoryUsage::DeviceLocal, "test/queue-hits");
     Buffer count(ctx(), 8, MemoryUsage::DeviceLocal, "test/queue-count");
@@ -300,6 +301,46 @@ TEST_F(TraceRobustnessTest, RayCountFromTheGpuLimitsTheRaysTraced) {
     std::vector<gpu::Hit> want = test::bruteForceClosestAll(mesh, rays);
     EXPECT_EQ(test::describeHitMismatches(std::span(got).first(123), std::span(want).first(123), rays), "");
     for (size_t i = 123; i < rays.size(); ++i) EXPECT_EQ(got[i].triangle, 0x7F7F7F7Fu) << "ray " << i;
+}
+
+TEST_F(TraceRobustnessTest, RayBuffersRefuseWhatTheyCannotHold) {
+    // The texel view bounds a batch: two texels per ray. Refused before any allocation.
+    uint64_t tooMany = uint64_t{ctx().info().maxTexelBufferElements} / gpu::kTraceTexelsPerRay + 1;
+    if (tooMany <= UINT32_MAX) {
+        try {
+            RayBuffer huge(ctx(), static_cast<uint32_t>(tooMany), "test/huge-rays");
+            ADD_FAILURE() << "a RayBuffer of " << tooMany << " rays was created";
+        } catch (const std::runtime_error& e) {
+            EXPECT_NE(std::string(e.what()).find("maxTexelBufferElements"), std::string::npos) << e.what();
+        }
+    }
+    std::vector<gpu::Ray> rays = test::makeRandomRays(9, glm::vec3(0.0f), glm::vec3(1.0f), 3);
+    RayBuffer small(ctx(), 8, "test/small-rays");
+    EXPECT_THROW(small.upload(rays), std::logic_error);
+    // A launch of more rays than the buffer holds is refused, not traced past its end.
+    TestMesh mesh = test::makeRandomTriangles(20, 0.1f, 4);
+    TraceGeometry geometry = test::makeGeometry(ctx(), mesh, test::buildMedianBvh(mesh, 2));
+    Buffer hits(ctx(), 9 * sizeof(gpu::Hit), MemoryUsage::DeviceLocal, "test/small-hits");
+    TraceClosestPass pass(ctx());
+    CommandRecorder rec(ctx());
+    EXPECT_THROW(pass.record(rec, geometry.view(), TraceLaunch{&small, &hits, 9}), std::logic_error);
+}
+
+TEST_F(TraceRobustnessTest, RaysReachTraversalBitForBit) {
+    // Denormal, signed-zero and huge components: the texel path must not flush or convert them.
+    TestMesh mesh = test::makeRandomTriangles(200, 0.2f, 12);
+    TraceGeometry geometry = test::makeGeometry(ctx(), mesh, test::buildMedianBvh(mesh, 2));
+    std::vector<gpu::Ray> rays = test::makeRandomRays(64, glm::vec3(-0.1f), glm::vec3(1.1f), 5);
+    const float denormal = std::numeric_limits<float>::denorm_min() * 7.0f;
+    for (size_t i = 0; i < rays.size(); ++i) {
+        gpu::Ray& r = rays[i];
+        if (i % 4 == 0) r.directionTMax.x = denormal;
+        if (i % 4 == 1) r.directionTMax.y = -0.0f;
+        if (i % 4 == 2) r.originTMin.w = denormal;  // tMin
+        if (i % 4 == 3) r.directionTMax.w = 1e30f;  // tMax
+    }
+    std::vector<gpu::Hit> got = test::traceClosestOnGpu(ctx(), geometry, rays).hits;
+    EXPECT_EQ(test::describeHitMismatches(got, test::bruteForceClosestAll(mesh, rays), rays), "");
 }
 
 TEST_F(TraceRobustnessTest, RayOffsetMatchesTheHostCopy) {

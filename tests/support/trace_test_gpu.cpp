@@ -6,6 +6,7 @@
 
 #include "engine/passes/trace_any_pass.h"
 #include "engine/passes/trace_closest_pass.h"
+#include "engine/trace/ray_buffer.h"
 #include "engine/vk/buffer.h"
 #include "engine/vk/command_recorder.h"
 #include "engine/vk/context.h"
@@ -17,8 +18,8 @@ GpuTraceResult traceOnGpu(const Context& ctx, const TraceGeometry& geometry, std
                           const TracePassOptions& options, uint32_t resultBytes) {
     Pass pass(ctx, options);
     uint32_t n = static_cast<uint32_t>(rays.size());
-    Buffer rayBuffer(ctx, rays.size_bytes(), MemoryUsage::DeviceLocal, "test/trace-rays");
-    rayBuffer.upload(rays.data(), rays.size_bytes());
+    RayBuffer rayBuffer(ctx, n, "test/trace-rays");
+    rayBuffer.upload(rays);
     Buffer results(ctx, uint64_t{n} * resultBytes, MemoryUsage::DeviceLocal, "test/trace-results");
     Buffer truncated(ctx, 4, MemoryUsage::DeviceLocal, "test/trace-truncated");
     Buffer rayStats, groupStats;
