@@ -19,6 +19,14 @@ uint32_t chunksFor(uint32_t count, uint32_t chunkSize) {
     return count / chunkSize + (count % chunkSize != 0 ? 1 : 0);
 }
 
+std::vector<BindingDesc> keyTexelBindings() {
+    return {{0, BindingKind::UniformTexelBuffer}};
+}
+
+VkFormat keyTexelFormat(KeyWidth width) {
+    return width == KeyWidth::Bits64 ? VK_FORMAT_R32G32_UINT : VK_FORMAT_R32_UINT;
+}
+
 }  // namespace
 
 RadixSort::RadixSort(const Context& ctx, const RadixSortOptions& options)
@@ -52,25 +60,47 @@ RadixSort::RadixSort(const Context& ctx, const RadixSortOptions& options)
         throw std::logic_error("RadixSort: " + std::to_string(digitBits_) + "-bit digits need " +
                                std::to_string(uint64_t{shape_.subgroups} * buckets() * 4) +
                                " bytes of shared memory per workgroup, more than the device has");
-    setup_ = ComputePipeline(
-        ctx, PipelineDesc{"prims/radix_setup", ctx.subgroupSize(), sizeof(gpu::RadixSetupPush), {buckets()}});
+    keysFromTexels_ = options.keysFromTexels;
+    keyTexelLayout_ = BindingSet(ctx, keyTexelBindings(), "prims/radix-key-texels");
+    placeholderKeys_ = Buffer(ctx, 16, MemoryUsage::DeviceLocal, "prims/radix-placeholder-keys",
+                              VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT);
+    placeholderView_ =
+        TexelBufferView(ctx, placeholderKeys_, VK_FORMAT_R32_UINT, 4, "prims/radix-placeholder-view");
+    keyTexelLayout_.writeTexelBuffer(0, placeholderView_);
+    ctx_ = &ctx;
     dispatchArgs_ = Buffer(ctx, 16, MemoryUsage::DeviceLocal, "prims/radix-dispatch-args");
-    for (uint32_t words = 1; words <= 2; ++words) {
-        std::vector<uint32_t> spec = {words, shape_.matchWithShuffles ? 1u : 0u};
-        std::vector<uint32_t> histogramSpec = spec;
-        histogramSpec.push_back(digitBits_);
-        histogram_[words - 1] =
-            ComputePipeline(ctx, PipelineDesc{"prims/radix_histogram", shape_.workgroupSize(),
-                                              sizeof(gpu::RadixPush), histogramSpec});
-        for (uint32_t withValues = 0; withValues <= 1; ++withValues) {
-            std::vector<uint32_t> scatterSpec = spec;
-            scatterSpec.push_back(withValues);
-            scatterSpec.push_back(digitBits_);
-            scatter_[words - 1][withValues] = ComputePipeline(
-                ctx,
-                PipelineDesc{"prims/radix_scatter", shape_.workgroupSize(), sizeof(gpu::RadixPush), scatterSpec});
-        }
-    }
+}
+
+const ComputePipeline& RadixSort::setupPipeline() const {
+    if (!setup_.handle())
+        setup_ = ComputePipeline(
+            *ctx_, PipelineDesc{
+                       "prims/radix_setup", ctx_->subgroupSize(), sizeof(gpu::RadixSetupPush), {buckets()}});
+    return setup_;
+}
+
+const ComputePipeline& RadixSort::histogramPipeline(bool texels, uint32_t words) const {
+    ComputePipeline& p = histogram_[texels ? 1 : 0][words - 1];
+    if (!p.handle())
+        p = ComputePipeline(*ctx_, PipelineDesc{"prims/radix_histogram",
+                                                shape_.workgroupSize(),
+                                                sizeof(gpu::RadixPush),
+                                                {words, shape_.matchWithShuffles ? 1u : 0u, digitBits_,
+                                                 0u /* id 5, unused */, texels ? 1u : 0u},
+                                                {keyTexelLayout_.layout()}});
+    return p;
+}
+
+const ComputePipeline& RadixSort::scatterPipeline(bool texels, uint32_t words, bool withValues) const {
+    ComputePipeline& p = scatter_[texels ? 1 : 0][words - 1][withValues ? 1 : 0];
+    if (!p.handle())
+        p = ComputePipeline(*ctx_, PipelineDesc{"prims/radix_scatter",
+                                                shape_.workgroupSize(),
+                                                sizeof(gpu::RadixPush),
+                                                {words, shape_.matchWithShuffles ? 1u : 0u,
+                                                 withValues ? 1u : 0u, digitBits_, texels ? 1u : 0u},
+                                                {keyTexelLayout_.layout()}});
+    return p;
 }
 
 uint32_t RadixSort::chunkSizeFor(ElementCount count) const {
@@ -116,6 +146,11 @@ RadixSortResult RadixSort::record(CommandRecorder& rec, const RadixSortBuffers& 
     requireSpan(buffers.keysAlt, keyBytes, "RadixSort", "keysAlt");
     if (!keysOnly) requireSpan(buffers.valuesAlt, VkDeviceSize(n) * 4, "RadixSort", "valuesAlt");
     requireSpan(scratch, scratchBytes(n), "RadixSort", "the scratch");
+    const bool texels = buffers.keyTexels != VK_NULL_HANDLE;
+    if (texels != (buffers.keyAltTexels != VK_NULL_HANDLE))
+        throw std::logic_error("RadixSort: key texel sets for one of keys and keysAlt only");
+    if (texels && !keysFromTexels_)
+        throw std::logic_error("RadixSort: key texel sets given to a sort built without keysFromTexels");
     if (width == KeyWidth::Bits64 && (buffers.keys.address % 8 != 0 || buffers.keysAlt.address % 8 != 0))
         throw std::logic_error("RadixSort: 64-bit keys must start at 8-byte aligned addresses");
 
@@ -148,7 +183,7 @@ RadixSortResult RadixSort::record(CommandRecorder& rec, const RadixSortBuffers& 
                                   chunk,
                                   shape_.subgroups,
                                   rec.context().info().maxComputeWorkGroupCountX};
-        rec.bind(setup_);
+        rec.bind(setupPipeline());
         rec.push(setup);
         rec.dispatch(1);
         rec.barrier();
@@ -163,8 +198,8 @@ RadixSortResult RadixSort::record(CommandRecorder& rec, const RadixSortBuffers& 
             rec.dispatchGroups(workgroups);
         }
     };
-    const ComputePipeline& histogramPipeline = histogram_[keyWords - 1];
-    const ComputePipeline& scatterPipeline = scatter_[keyWords - 1][keysOnly ? 0 : 1];
+    const ComputePipeline& histogramKernel = histogramPipeline(texels, keyWords);
+    const ComputePipeline& scatterKernel = scatterPipeline(texels, keyWords, !keysOnly);
     for (uint32_t pass = 0; pass < passes; ++pass) {
         bool fromAlt = pass % 2 == 1;
         gpu::RadixPush push{};
@@ -179,9 +214,13 @@ RadixSortResult RadixSort::record(CommandRecorder& rec, const RadixSortBuffers& 
         push.shift = pass * digitBits_;
         push.digitBits = std::min(digitBits_, keyBits - pass * digitBits_);
         push.chunkRows = chunk / shape_.subgroupSize;
+        VkDescriptorSet keySet = !texels   ? keyTexelLayout_.set()
+                                 : fromAlt ? buffers.keyAltTexels
+                                           : buffers.keyTexels;
         if (pass > 0 || !firstHistogramRecorded) {
             auto stage = rec.scope("histogram");
-            rec.bind(histogramPipeline);
+            rec.bind(histogramKernel);
+            rec.bindSet(keySet);
             rec.push(push);
             dispatchChunks();
             rec.barrier();
@@ -189,13 +228,30 @@ RadixSortResult RadixSort::record(CommandRecorder& rec, const RadixSortBuffers& 
         scan_.record(rec, histogram, histogram, scanCount, ScanMode::Exclusive, scanScratch);
         {
             auto stage = rec.scope("scatter");
-            rec.bind(scatterPipeline);
+            rec.bind(scatterKernel);
+            rec.bindSet(keySet);
             rec.push(push);
             dispatchChunks();
             rec.barrier();
         }
     }
     return result;
+}
+
+RadixKeyTexels::RadixKeyTexels(const Context& ctx, const Buffer& keys, const Buffer& keysAlt, KeyWidth width,
+                               const std::string& debugName) {
+    const VkDeviceSize keyBytes = 4 * static_cast<VkDeviceSize>(width);
+    keysView_ = TexelBufferView(ctx, keys, keyTexelFormat(width), keyBytes, debugName + "/keys-view");
+    keysAltView_ =
+        TexelBufferView(ctx, keysAlt, keyTexelFormat(width), keyBytes, debugName + "/keys-alt-view");
+    keysSet_ = BindingSet(ctx, keyTexelBindings(), debugName + "/keys-set");
+    keysSet_.writeTexelBuffer(0, keysView_);
+    keysAltSet_ = BindingSet(ctx, keyTexelBindings(), debugName + "/keys-alt-set");
+    keysAltSet_.writeTexelBuffer(0, keysAltView_);
+}
+
+bool RadixKeyTexels::fits(const Context& ctx, uint32_t capacity) {
+    return capacity <= ctx.info().maxTexelBufferElements;
 }
 
 }  // namespace rt

@@ -9,8 +9,9 @@
 // 64). Stability is part of the contract: pairs with equal key bits keep their input order. Barrier contract:
 // see engine/prims/prims_common.h. Timing scope: "sort", with "histogram", "scan" and "scatter" inside.
 #include "engine/prims/prefix_scan.h"
-#include "engine/vk/buffer.h"
 #include "engine/prims/prims_common.h"
+#include "engine/vk/buffer.h"
+#include "engine/vk/descriptors.h"
 #include "engine/vk/pipeline.h"
 
 namespace rt {
@@ -27,6 +28,10 @@ struct RadixSortBuffers {
     DeviceSpan values;
     DeviceSpan keysAlt;  // holds the result when passCount(keyBits) is odd; contents on entry are ignored
     DeviceSpan valuesAlt;
+    // Optional, both or neither, with a sort built with RadixSortOptions::keysFromTexels: sets that view keys
+    // and keysAlt as texels (RadixKeyTexels), which the passes then read the input keys through.
+    VkDescriptorSet keyTexels = VK_NULL_HANDLE;
+    VkDescriptorSet keyAltTexels = VK_NULL_HANDLE;
 };
 
 // How the scatter ranks equal digits within a row of a subgroup (shaders/prims/radix_scatter.comp). Auto
@@ -43,6 +48,28 @@ struct RadixSortOptions {
     // subgroup size. Wider digits mean fewer passes and a longer histogram: 10-bit digits sort 30-bit keys
     // in 3 passes.
     uint32_t digitBits = 0;
+    // Also build the passes that read their input keys through texel views, used by record() for buffers
+    // that carry key texel sets (RadixSortBuffers::keyTexels / keyAltTexels, made by RadixKeyTexels)
+    // instead of by address: faster on lavapipe (docs/prims.md, "Keys through texel views").
+    bool keysFromTexels = false;
+};
+
+// Texel views of a sort's two key arrays and the descriptor sets RadixSortBuffers takes: R32UI texels for
+// 32-bit keys, RG32UI for 64-bit ones, over the whole of each buffer. The buffers need
+// VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT and must outlive this; throws if a buffer holds more keys than
+// the device's maxTexelBufferElements (fits(): check first).
+class RadixKeyTexels {
+public:
+    RadixKeyTexels() = default;
+    RadixKeyTexels(const Context& ctx, const Buffer& keys, const Buffer& keysAlt, KeyWidth width,
+                   const std::string& debugName);
+    static bool fits(const Context& ctx, uint32_t capacity);
+    VkDescriptorSet keys() const { return keysSet_.set(); }
+    VkDescriptorSet keysAlt() const { return keysAltSet_.set(); }
+
+private:
+    TexelBufferView keysView_, keysAltView_;
+    BindingSet keysSet_, keysAltSet_;
 };
 
 struct RadixSortResult {
@@ -61,6 +88,7 @@ public:
     uint32_t passCount(uint32_t keyBits) const { return passCount(keyBits, digitBits_); }
     bool resultInAlternate(uint32_t keyBits) const { return passCount(keyBits) % 2 == 1; }
     uint32_t digitBits() const { return digitBits_; }
+    bool buildsTexelPasses() const { return keysFromTexels_; }  // RadixSortOptions::keysFromTexels
 
     // Scratch for up to maxCount pairs: the digit histograms (about maxCount / 8 uint32) and their scan.
     VkDeviceSize scratchBytes(uint32_t maxCount) const;
@@ -93,9 +121,22 @@ private:
     prims_detail::SortShape shape_;
     uint32_t digitBits_ = 8;  // gpu::kRadixBits
     uint32_t buckets() const { return 1u << digitBits_; }
-    ComputePipeline setup_;
-    ComputePipeline histogram_[2];  // by key words - 1
-    ComputePipeline scatter_[2][2];  // by key words - 1, then 1 with values
+    bool keysFromTexels_ = false;
+    // The layout of the key-texel set (set 0 of the histogram and scatter pipelines), and a set viewing a
+    // one-texel buffer, bound when the keys come by address so that set 0 is always valid.
+    BindingSet keyTexelLayout_;
+    Buffer placeholderKeys_;
+    TexelBufferView placeholderView_;
+    // Pipelines are compiled on first use (a sort uses 2-3 of its 13; on lavapipe each takes a while).
+    const ComputePipeline& setupPipeline() const;
+    const ComputePipeline& histogramPipeline(bool texels, uint32_t words) const;
+    const ComputePipeline& scatterPipeline(bool texels, uint32_t words, bool withValues) const;
+    const Context* ctx_ = nullptr;
+    mutable ComputePipeline setup_;
+    // By keys from texels (only with RadixSortOptions::keysFromTexels), then key words - 1, then (scatter)
+    // 1 with values.
+    mutable ComputePipeline histogram_[2][2];
+    mutable ComputePipeline scatter_[2][2][2];
     // A count on the GPU: the histogram and scatter dispatch for it (prims/radix_setup), shared by the
     // sorts recorded one after another (each one's barriers order its reads before the next one's write).
     Buffer dispatchArgs_;

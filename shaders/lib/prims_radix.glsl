@@ -6,9 +6,26 @@
 
 #include "lib/common.glsl"
 
+// The input keys through a texel view instead (RadixSortOptions::keysFromTexels; set 0, binding 0, R32UI or
+// RG32UI texels of keysIn). On lavapipe a buffer-reference load is a loop over the 8 lanes whose every pass
+// stores its lane's word into the result vector on the stack and reloads the vector, a store the CPU
+// cannot forward to the load, so the passes wait on each other; a texel fetch gathers the lanes' keys with
+// independent, branch-free loads (docs/prims.md, "Keys through texel views").
+layout(constant_id = 6) const bool kKeysFromTexels = false;
+layout(set = 0, binding = 0) uniform usamplerBuffer radixKeysIn;
+
 uvec2 loadKey(uint64_t address, uint index) {
     if (kKeyWords == 2u) return unpackUint2x32(Uint64Array(address).v[index]);
     return uvec2(UintArray(address).v[index], 0u);
+}
+
+// Key `index` of this pass's input, pc.keysIn.
+uvec2 loadInputKey(uint index) {
+    if (kKeysFromTexels) {
+        uvec4 texel = texelFetch(radixKeysIn, int(index));
+        return kKeyWords == 2u ? texel.xy : uvec2(texel.x, 0u);
+    }
+    return loadKey(pc.keysIn, index);
 }
 
 void storeKey(uint64_t address, uint index, uvec2 key) {

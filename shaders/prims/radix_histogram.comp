@@ -11,7 +11,8 @@
 #include "lib/prims_count.glsl"
 
 layout(constant_id = 2) const uint kKeyWords = 1;
-// 3: the scatter's ranking choice, unused here; 4: the digit width (RadixSortOptions::digitBits).
+// 3: the scatter's ranking choice, unused here; 4: the digit width (RadixSortOptions::digitBits); 5: unused;
+// 6: keys from texels (lib/prims_radix.glsl).
 layout(constant_id = 4) const uint kDigitBits = 8;
 const uint kBuckets = 1u << kDigitBits;  // a multiple of the subgroup size (RadixSort checks)
 layout(push_constant, scalar) uniform Push { RadixPush pc; };
@@ -33,7 +34,7 @@ void main() {
     subgroupBarrier();
     uint first = chunk * chunkSize + lane;
     uint last = min(n, (chunk + 1u) * chunkSize);
-    for (uint idx = first; idx < last; idx += kSubgroupSize) atomicAdd(sCounts[counts + keyDigit(loadKey(pc.keysIn, idx))], 1u);
+    for (uint idx = first; idx < last; idx += kSubgroupSize) atomicAdd(sCounts[counts + keyDigit(loadInputKey(idx))], 1u);
     subgroupBarrier();
     UintArray histogram = UintArray(pc.histogram);
     [[unroll]] for (uint r = 0u; r < kBuckets / kSubgroupSize; ++r) {

@@ -31,6 +31,7 @@ layout(constant_id = 4) const uint kHasValues = 1;
 // The digit width (RadixSortOptions::digitBits): 1 << kDigitBits buckets, a multiple of the subgroup size.
 layout(constant_id = 5) const uint kDigitBits = 8;
 const uint kBuckets = 1u << kDigitBits;
+// 6: keys from texels (lib/prims_radix.glsl).
 layout(push_constant, scalar) uniform Push { RadixPush pc; };
 
 #include "lib/prims_radix.glsl"
@@ -88,7 +89,7 @@ void main() {
         uvec2 key = uvec2(0u);
         uint value = 0u;
         if (valid) {
-            key = loadKey(pc.keysIn, idx);
+            key = loadInputKey(idx);
             if (kHasValues != 0u) value = UintArray(pc.valuesIn).v[idx];
         }
         uint digit = keyDigit(key);
