@@ -37,9 +37,9 @@ struct LbvhBuilder::Impl {
     Impl(const Context& c, const BuildOptions& o, const LbvhBuilderTuning& t)
         : ctx(c),
           bounds(c),
-          sort(c,
-               RadixSortOptions{.digitBits = t.sortDigitBits != 0 ? t.sortDigitBits
-                                                                  : defaultSortDigitBits(c, o.mortonBits)}),
+          sort(c, RadixSortOptions{.digitBits = t.sortDigitBits != 0 ? t.sortDigitBits
+                                                                     : defaultSortDigitBits(c, o.mortonBits),
+                                   .keysFromTexels = t.sortKeysFromTexels.value_or(c.info().type == "CPU")}),
           fusion(t.fuseSortHistogram.value_or(c.info().type == "CPU")
                      ? MortonHistogramFusion{1u << sort.digitBits(), sort.subgroupsPerWorkgroup()}
                      : MortonHistogramFusion{}),
@@ -89,6 +89,11 @@ struct LbvhBuilder::Impl {
     // --max-leaf-size > 1: the full tree that bvh/collapse reduces into nodes/parents.
     Buffer treeNodes, treeParents, ranges, keep, newIds, scanScratch;
     BindingSet slotSet;  // karras: the tree's node array as lbvh_bottom_up's storage-buffer binding
+    std::optional<RadixKeyTexels> keyTexels;  // bvh/keys and bvh/keys-alt as texels, for bvh/sort
+    TexelBufferView sortedKeysView;           // karras: bvh/keys as RG32UI texels, for lbvh_bottom_up
+    Buffer placeholderKeys;                   // what sortedKeysView views when bvh/keys is too long for it
+    TexelBufferView nodeTexels;               // karras: the tree's node array as RGBA32UI storage texels
+    Buffer placeholderNodes;                  // what nodeTexels views when the array is too long for it
 
     std::vector<Buffer*> all() {
         return {&header,      &keys,        &primIds,     &keysAlt, &primIdsAlt, &sortScratch,
@@ -136,13 +141,23 @@ void LbvhBuilder::reserve(uint32_t triangleCount) {
             std::to_string(options_.mortonBits) + "-bit codes needs " + std::to_string(need >> 20) +
             " MiB of device memory; the device has " + std::to_string(deviceBytes >> 20) + " MiB");
     // Release the old set first so that growing never holds two sets at once.
+    m.keyTexels.reset();
+    m.slotSet = BindingSet();
+    m.sortedKeysView = TexelBufferView();
+    m.nodeTexels = TexelBufferView();
     for (Buffer* b : m.all()) *b = Buffer();
     const Context& ctx = m.ctx;
     const auto local = MemoryUsage::DeviceLocal;
-    m.header = Buffer(ctx, sizeof(gpu::BvhBuildHeader), local, "bvh/header");
-    m.keys = Buffer(ctx, n * keyBytes, local, "bvh/keys");
+    // Uniform usage: lbvh_bottom_up reads rootSplit through a uniform-buffer binding.
+    m.header =
+        Buffer(ctx, sizeof(gpu::BvhBuildHeader), local, "bvh/header", VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
+    const bool keysFit = RadixKeyTexels::fits(ctx, static_cast<uint32_t>(n));
+    const bool keyTexels = m.sort.buildsTexelPasses() && keysFit;
+    const VkBufferUsageFlags keyUsage = keyTexels || karras ? VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT : 0;
+    m.keys = Buffer(ctx, n * keyBytes, local, "bvh/keys", keyUsage);
     m.primIds = Buffer(ctx, n * 4, local, "bvh/prim-ids");
-    m.keysAlt = Buffer(ctx, n * keyBytes, local, "bvh/keys-alt");
+    m.keysAlt = Buffer(ctx, n * keyBytes, local, "bvh/keys-alt", keyUsage);
+    if (keyTexels) m.keyTexels.emplace(ctx, m.keys, m.keysAlt, KeyWidth::Bits64, "bvh/key-texels");
     if (sortIds) m.primIdsAlt = Buffer(ctx, n * 4, local, "bvh/prim-ids-alt");
     m.sortScratch = Buffer(ctx, std::max<uint64_t>(m.sort.scratchBytes(static_cast<uint32_t>(n)), 16), local,
                            "bvh/sort-scratch");
@@ -153,10 +168,13 @@ void LbvhBuilder::reserve(uint32_t triangleCount) {
     // karras: 64-bit visit words (lbvh_bottom_up.comp); split list: 32-bit visit counts (lbvh_boxes.comp).
     if (!m.ploc) m.visitCounts = Buffer(ctx, inner * (karras ? 8 : 4), local, "bvh/visit-counts");
     // Texel usage: traversal views these nodes in place (engine/trace/trace_geometry.h).
-    m.nodes = Buffer(ctx, inner * sizeof(gpu::BvhNode), local, "bvh/nodes", VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT);
+    // Storage texel usage (karras): lbvh_bottom_up may read sibling slots through imageLoad.
+    const VkBufferUsageFlags nodeUsage = karras ? VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT : 0;
+    m.nodes = Buffer(ctx, inner * sizeof(gpu::BvhNode), local, "bvh/nodes",
+                     VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT | nodeUsage);
     m.parents = Buffer(ctx, inner * 4, local, "bvh/parents");
     if (options_.maxLeafSize > 1) {
-        m.treeNodes = Buffer(ctx, inner * sizeof(gpu::BvhNode), local, "bvh/collapse/tree-nodes");
+        m.treeNodes = Buffer(ctx, inner * sizeof(gpu::BvhNode), local, "bvh/collapse/tree-nodes", nodeUsage);
         m.treeParents = Buffer(ctx, inner * 4, local, "bvh/collapse/tree-parents");
         m.ranges = Buffer(ctx, inner * 8, local, "bvh/collapse/ranges");
         m.keep = Buffer(ctx, inner * 4, local, "bvh/collapse/keep");
@@ -176,10 +194,35 @@ void LbvhBuilder::reserve(uint32_t triangleCount) {
                                                                  : LbvhBottomUpPass::maxSlotsPerBinding(ctx);
         const bool throughBinding = !tuning_.nodesByAddress && slots <= 2 * uint64_t{perBinding};
         const uint32_t splitSlots = throughBinding && slots > perBinding ? perBinding : 0;
-        if (throughBinding != m.bottomUp->slotsThroughBinding() || splitSlots != m.bottomUp->splitSlots())
+        const bool cpu = ctx.info().type == "CPU";
+        const bool keysFromTexels = keysFit && tuning_.hierarchyKeysFromTexels.value_or(cpu);
+        const bool nodesFit = tree.sizeBytes() / 16 <= ctx.info().maxTexelBufferElements;
+        const bool siblingsFromTexels = nodesFit && tuning_.hierarchySiblingsFromTexels.value_or(cpu);
+        if (throughBinding != m.bottomUp->slotsThroughBinding() || splitSlots != m.bottomUp->splitSlots() ||
+            keysFromTexels != m.bottomUp->keysFromTexels() ||
+            siblingsFromTexels != m.bottomUp->siblingsFromTexels())
             m.bottomUp.emplace(ctx, options_.mortonBits, options_.maxLeafSize > 1, throughBinding,
-                               writesParents(options_), m.bottomUp->boxPairs(), splitSlots);
-        m.slotSet = m.bottomUp->makeSlotSet(ctx, tree);
+                               writesParents(options_), m.bottomUp->boxPairs(), splitSlots, keysFromTexels,
+                               siblingsFromTexels);
+        if (nodesFit) {
+            m.nodeTexels = TexelBufferView(ctx, tree, VK_FORMAT_R32G32B32A32_UINT, 16, "bvh/node-texels");
+        } else {
+            if (m.placeholderNodes.sizeBytes() == 0)
+                m.placeholderNodes =
+                    Buffer(ctx, 16, local, "bvh/placeholder-nodes", VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT);
+            m.nodeTexels =
+                TexelBufferView(ctx, m.placeholderNodes, VK_FORMAT_R32G32B32A32_UINT, 16, "bvh/node-texels");
+        }
+        if (keysFit) {
+            m.sortedKeysView = TexelBufferView(ctx, m.keys, VK_FORMAT_R32G32_UINT, 8, "bvh/keys-view");
+        } else {
+            if (m.placeholderKeys.sizeBytes() == 0)
+                m.placeholderKeys =
+                    Buffer(ctx, 16, local, "bvh/placeholder-keys", VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT);
+            m.sortedKeysView =
+                TexelBufferView(ctx, m.placeholderKeys, VK_FORMAT_R32G32_UINT, 8, "bvh/keys-view");
+        }
+        m.slotSet = m.bottomUp->makeSlotSet(ctx, tree, m.sortedKeysView, m.header, m.nodeTexels);
     }
     m.capacity = static_cast<uint32_t>(n);
     m.reserved = true;
@@ -193,7 +236,8 @@ void LbvhBuilder::matchGeometry(const GpuSceneGeometry& geometry) {
     if (m.bottomUp && m.bottomUp->boxPairs() != geometry.boxPairs)
         m.bottomUp.emplace(m.ctx, options_.mortonBits, options_.maxLeafSize > 1,
                            m.bottomUp->slotsThroughBinding(), writesParents(options_), geometry.boxPairs,
-                           m.bottomUp->splitSlots());
+                           m.bottomUp->splitSlots(), m.bottomUp->keysFromTexels(),
+                           m.bottomUp->siblingsFromTexels());
 }
 
 void LbvhBuilder::record(CommandRecorder& rec, const GpuSceneGeometry& geometry) {
@@ -242,6 +286,10 @@ void LbvhBuilder::record(CommandRecorder& rec, const GpuSceneGeometry& geometry)
     // ones with the ids as values.
     Buffer& codesAlt = oddPasses ? m.keys : m.keysAlt;
     RadixSortBuffers buffers{DeviceSpan(codes), DeviceSpan(), DeviceSpan(codesAlt), DeviceSpan()};
+    if (m.keyTexels) {
+        buffers.keyTexels = oddPasses ? m.keyTexels->keysAlt() : m.keyTexels->keys();
+        buffers.keyAltTexels = oddPasses ? m.keyTexels->keys() : m.keyTexels->keysAlt();
+    }
     if (options_.mortonBits == 63) {
         buffers.values = DeviceSpan(codeIds);
         buffers.valuesAlt = DeviceSpan(oddPasses ? m.primIds : m.primIdsAlt);

@@ -57,6 +57,15 @@ struct LbvhBuilderTuning {
     // bvh/morton counts the sort's first-pass digits, so bvh/sort skips that histogram kernel; unset = the
     // device's choice (on for CPU devices, where it was measured).
     std::optional<bool> fuseSortHistogram;
+    // bvh/sort reads its input codes through texel views of bvh/keys and bvh/keys-alt (RadixKeyTexels);
+    // unset = the device's choice (on for CPU devices, where it was measured; docs/bvh.md, "Round 5").
+    std::optional<bool> sortKeysFromTexels;
+    // karras: lbvh_bottom_up reads the sorted codes through a texel view of bvh/keys; unset = the device's
+    // choice (on for CPU devices, where it was measured).
+    std::optional<bool> hierarchyKeysFromTexels;
+    // karras: the climb reads the sibling's child slot through a storage texel view of the node array;
+    // unset = the device's choice (on for CPU devices, where it was measured).
+    std::optional<bool> hierarchySiblingsFromTexels;
 };
 
 // bvh/sort's digit width by default: 10 bits (3 passes) for 30-bit codes on CPU devices, where a pass costs

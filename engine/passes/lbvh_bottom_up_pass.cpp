@@ -17,33 +17,44 @@ uint32_t divergentBarriers(const Context& ctx) {
 }
 
 std::vector<BindingDesc> slotBindings() {
-    return {{0, BindingKind::StorageBuffer}, {1, BindingKind::StorageBuffer}};
+    return {{0, BindingKind::StorageBuffer},
+            {1, BindingKind::StorageBuffer},
+            {2, BindingKind::UniformTexelBuffer},
+            {3, BindingKind::UniformBuffer},
+            {4, BindingKind::StorageTexelBuffer}};
 }
 
 }  // namespace
 
 LbvhBottomUpPass::LbvhBottomUpPass(const Context& ctx, uint32_t mortonBits, bool collapse,
                                    bool slotsThroughBinding, bool parentLinks, bool boxPairs,
-                                   uint32_t splitSlots)
+                                   uint32_t splitSlots, bool keysFromTexels, bool siblingsFromTexels)
     : geometryLayout_(ctx, geometryTexelBindings(), "lbvh_bottom_up_pass/geometry-layout"),
       slotLayout_(ctx, slotBindings(), "lbvh_bottom_up_pass/slot-layout"),
       slotsThroughBinding_(slotsThroughBinding),
       boxPairs_(boxPairs),
       splitSlots_(slotsThroughBinding ? splitSlots : 0),
+      keysFromTexels_(keysFromTexels),
+      siblingsFromTexels_(siblingsFromTexels),
       pipeline_(ctx, PipelineDesc{"bvh/lbvh_bottom_up",
                                   gpu::kBvhWorkgroupSize,
                                   sizeof(gpu::BvhBottomUpPush),
                                   {mortonBits, divergentBarriers(ctx), collapse ? 1u : 0u,
                                    slotsThroughBinding ? 1u : 0u, parentLinks ? 1u : 0u, boxPairs ? 1u : 0u,
-                                   slotsThroughBinding ? splitSlots : 0u},
+                                   slotsThroughBinding ? splitSlots : 0u, keysFromTexels ? 1u : 0u,
+                                   siblingsFromTexels ? 1u : 0u},
                                   {geometryLayout_.layout(), slotLayout_.layout()}}) {}
 
 uint32_t LbvhBottomUpPass::maxSlotsPerBinding(const Context& ctx) {
     return static_cast<uint32_t>(std::min<uint64_t>(ctx.info().maxStorageBufferRange / 256 * 8, 1u << 30));
 }
 
-BindingSet LbvhBottomUpPass::makeSlotSet(const Context& ctx, const Buffer& nodes) const {
+BindingSet LbvhBottomUpPass::makeSlotSet(const Context& ctx, const Buffer& nodes, const TexelBufferView& keys,
+                                         const Buffer& header, const TexelBufferView& nodeTexels) const {
     BindingSet set(ctx, slotBindings(), "bvh/hierarchy/slot-set");
+    set.writeStorageTexelBuffer(4, nodeTexels);
+    set.writeTexelBuffer(2, keys);
+    set.writeUniformBuffer(3, header, 0, header.sizeBytes());
     const VkDeviceSize range = ctx.info().maxStorageBufferRange;
     if (splitSlots_ == 0) {
         VkDeviceSize bytes = std::min<VkDeviceSize>(nodes.sizeBytes(), range);

@@ -21,17 +21,29 @@ public:
     // boxPairs: the geometry is GpuSceneGeometry::fromBoxes's (read without the triangle texels).
     // splitSlots: with slotsThroughBinding, 0 for one binding of the whole array, else binding 0 holds
     // slots [0, splitSlots) and binding 1 the rest (node arrays above one binding's range).
+    // keysFromTexels: read the sorted keys through makeSlotSet's texel view instead of push.keys.
+    // siblingsFromTexels: read the sibling's child slot in the climb through makeSlotSet's storage texel
+    // view of the nodes (two imageLoad) instead of the slot binding or address.
     LbvhBottomUpPass(const Context& ctx, uint32_t mortonBits, bool collapse, bool slotsThroughBinding,
-                     bool parentLinks, bool boxPairs, uint32_t splitSlots = 0);
+                     bool parentLinks, bool boxPairs, uint32_t splitSlots = 0, bool keysFromTexels = false,
+                     bool siblingsFromTexels = false);
     bool boxPairs() const { return boxPairs_; }
     bool slotsThroughBinding() const { return slotsThroughBinding_; }
     uint32_t splitSlots() const { return splitSlots_; }
+    bool keysFromTexels() const { return keysFromTexels_; }
+    bool siblingsFromTexels() const { return siblingsFromTexels_; }
     // The most 32-byte slots one binding may hold: maxStorageBufferRange, in whole 256-byte steps so that
     // a second binding's offset is aligned on any device.
     static uint32_t maxSlotsPerBinding(const Context& ctx);
     // The set for record(): storage-buffer bindings of `nodes`, the array push.nodes points at (with no
-    // split, binding 0 covers its first maxStorageBufferRange bytes and binding 1 repeats it, unused).
-    BindingSet makeSlotSet(const Context& ctx, const Buffer& nodes) const;
+    // split, binding 0 covers its first maxStorageBufferRange bytes and binding 1 repeats it, unused);
+    // binding 2, an RG32UI view of the sorted keys push.keys points at (any valid view when the pass reads
+    // them by address); binding 3, the build header push.header points at as a uniform buffer (it needs
+    // VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT), read for rootSplit: lavapipe loads a uniform buffer at a
+    // constant offset once, where a storage or buffer-reference load is a loop over the lanes.
+    // Binding 4, an RGBA32UI storage texel view of `nodes` (any valid one without siblingsFromTexels).
+    BindingSet makeSlotSet(const Context& ctx, const Buffer& nodes, const TexelBufferView& keys,
+                           const Buffer& header, const TexelBufferView& nodeTexels) const;
     // Binds, pushes and dispatches one thread per leaf (n >= 2); the caller owns the buffers, the barriers
     // and the timing scope.
     // `geometry` is a GpuSceneGeometry::texels set (engine/bvh/gpu_scene_geometry.h).
@@ -44,6 +56,8 @@ private:
     bool slotsThroughBinding_;
     bool boxPairs_;
     uint32_t splitSlots_;
+    bool keysFromTexels_;
+    bool siblingsFromTexels_;
     ComputePipeline pipeline_;
 };
 

@@ -146,6 +146,7 @@ DeviceInfo describeDevice(VkPhysicalDevice pd, uint32_t index) {
     info.minSubgroupSize = sizeControl.minSubgroupSize ? sizeControl.minSubgroupSize : props11.subgroupSize;
     info.maxSubgroupSize = sizeControl.maxSubgroupSize ? sizeControl.maxSubgroupSize : props11.subgroupSize;
     info.maxStorageBufferRange = p.limits.maxStorageBufferRange;
+    info.maxUniformBufferRange = p.limits.maxUniformBufferRange;
     info.maxMemoryAllocationSize = props11.maxMemoryAllocationSize;
     info.maxComputeWorkGroupCountX = p.limits.maxComputeWorkGroupCount[0];
     info.maxComputeWorkGroupInvocations = p.limits.maxComputeWorkGroupInvocations;

@@ -31,6 +31,7 @@ struct DeviceInfo {
     uint32_t minSubgroupSize = 0;
     uint32_t maxSubgroupSize = 0;
     uint64_t maxStorageBufferRange = 0;
+    uint64_t maxUniformBufferRange = 0;
     uint64_t maxMemoryAllocationSize = 0;
     uint32_t maxComputeWorkGroupCountX = 0;
     uint32_t maxComputeWorkGroupInvocations = 0;

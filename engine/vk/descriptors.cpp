@@ -17,6 +17,10 @@ VkDescriptorType descriptorType(BindingKind kind) {
             return VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
         case BindingKind::StorageBuffer:
             return VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+        case BindingKind::UniformBuffer:
+            return VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+        case BindingKind::StorageTexelBuffer:
+            return VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER;
         case BindingKind::CombinedImageSampler:
             break;
     }
@@ -116,6 +120,13 @@ void BindingSet::writeTexelBuffer(uint32_t binding, const TexelBufferView& view,
     vkUpdateDescriptorSets(ctx_->device(), 1, &write, 0, nullptr);
 }
 
+void BindingSet::writeStorageTexelBuffer(uint32_t binding, const TexelBufferView& view) {
+    VkBufferView handle = view.handle();
+    VkWriteDescriptorSet write = describe(binding, 0, VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER);
+    write.pTexelBufferView = &handle;
+    vkUpdateDescriptorSets(ctx_->device(), 1, &write, 0, nullptr);
+}
+
 void BindingSet::writeImage(uint32_t binding, VkImageView view, VkSampler sampler, uint32_t arrayElement) {
     VkDescriptorImageInfo image{sampler, view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     VkWriteDescriptorSet write = describe(binding, arrayElement, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER);
@@ -129,6 +140,16 @@ void BindingSet::writeStorageBuffer(uint32_t binding, const Buffer& buffer, VkDe
         throw std::logic_error("BindingSet::writeStorageBuffer: range above maxStorageBufferRange");
     VkDescriptorBufferInfo info{buffer.handle(), offset, range};
     VkWriteDescriptorSet write = describe(binding, 0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+    write.pBufferInfo = &info;
+    vkUpdateDescriptorSets(ctx_->device(), 1, &write, 0, nullptr);
+}
+
+void BindingSet::writeUniformBuffer(uint32_t binding, const Buffer& buffer, VkDeviceSize offset,
+                                    VkDeviceSize range) {
+    if (range > ctx_->info().maxUniformBufferRange)
+        throw std::logic_error("BindingSet::writeUniformBuffer: range above maxUniformBufferRange");
+    VkDescriptorBufferInfo info{buffer.handle(), offset, range};
+    VkWriteDescriptorSet write = describe(binding, 0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER);
     write.pBufferInfo = &info;
     vkUpdateDescriptorSets(ctx_->device(), 1, &write, 0, nullptr);
 }

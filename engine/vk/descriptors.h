@@ -37,7 +37,13 @@ private:
     VkBufferView view_ = VK_NULL_HANDLE;
 };
 
-enum class BindingKind { UniformTexelBuffer, CombinedImageSampler, StorageBuffer };
+enum class BindingKind {
+    UniformTexelBuffer,
+    CombinedImageSampler,
+    StorageBuffer,
+    UniformBuffer,
+    StorageTexelBuffer
+};
 
 struct BindingDesc {
     uint32_t binding;
@@ -59,9 +65,15 @@ public:
     VkDescriptorSet set() const { return set_; }
 
     void writeTexelBuffer(uint32_t binding, const TexelBufferView& view, uint32_t arrayElement = 0);
+    // A storage texel buffer (imageLoad / imageStore on an imageBuffer): the view's buffer needs
+    // VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT.
+    void writeStorageTexelBuffer(uint32_t binding, const TexelBufferView& view);
     void writeImage(uint32_t binding, VkImageView view, VkSampler sampler, uint32_t arrayElement = 0);
     // bytes [offset, offset + range) of `buffer`; range at most the device's maxStorageBufferRange.
     void writeStorageBuffer(uint32_t binding, const Buffer& buffer, VkDeviceSize offset, VkDeviceSize range);
+    // bytes [offset, offset + range) of `buffer` (made with VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT); range at
+    // most the device's maxUniformBufferRange.
+    void writeUniformBuffer(uint32_t binding, const Buffer& buffer, VkDeviceSize offset, VkDeviceSize range);
 
 private:
     void release();

@@ -73,6 +73,36 @@ layout(buffer_reference, std430, buffer_reference_align = 4) coherent buffer Wor
 layout(constant_id = 8) const uint kSlotsPerBinding = 0;
 layout(set = 1, binding = 0, std430) coherent buffer NodeSlots { u64vec4 slot[]; } nodeSlots;
 layout(set = 1, binding = 1, std430) coherent buffer NodeSlotsHigh { u64vec4 slot[]; } nodeSlotsHigh;
+// The sorted keys as RG32UI texels (kKeysFromTexels) and the build header, both of LbvhBottomUpPass::
+// makeSlotSet. On lavapipe every buffer-reference load is a loop over the 8 lanes whose passes wait on each
+// other (each stores its lane into the result vector on the stack, then reloads the vector, which the CPU
+// cannot forward); a texel fetch gathers with independent loads, and a uniform buffer read at a constant
+// offset is one scalar load. spheres-1M bvh/hierarchy x0.90-0.93 (docs/bvh.md, "Round 5").
+layout(constant_id = 9) const bool kKeysFromTexels = false;
+layout(set = 1, binding = 2) uniform usamplerBuffer sortedKeyTexels;
+layout(set = 1, binding = 3, std140) uniform HeaderBinding { BvhBuildHeader header; } headerBinding;
+// The node array as RGBA32UI texels, two per child slot (lo.xyz, ref; hi.xyz, count), for the climb's read
+// of the sibling's slot (kSiblingsFromTexels): an imageLoad is a gather on lavapipe, a storage-buffer load a
+// loop over the lanes with a stalled reload per lane. bvh/hierarchy x0.88.
+layout(constant_id = 10) const bool kSiblingsFromTexels = false;
+layout(set = 1, binding = 4, rgba32ui) coherent readonly uniform uimageBuffer nodeSlotTexels;
+
+uint64_t loadSortedKey(uint i) {
+    if (!kKeysFromTexels) return mortonLoadKey(pc.keys, i);
+    uint64_t word = packUint2x32(texelFetch(sortedKeyTexels, int(i)).xy);
+    return kMortonBits == 30u ? word & 0xFFFFFFFFul : word;
+}
+
+uint loadSortedKeyAndPrimId(uint i, out uint64_t code) {
+    if (!kKeysFromTexels) return mortonLoadKeyAndPrimId(pc.keys, pc.primIds, i, code);
+    uvec2 word = texelFetch(sortedKeyTexels, int(i)).xy;
+    if (kMortonBits == 30u) {
+        code = uint64_t(word.x);
+        return word.y;
+    }
+    code = packUint2x32(word);
+    return UintArray(pc.primIds).v[i];
+}
 
 u64vec4 loadSlot(uint s) {
     if (kSlotsPerBinding == 0u) return nodeSlots.slot[s];
@@ -100,6 +130,12 @@ uint64_t pack2(float a, uint b) { return packUint2x32(uvec2(floatBitsToUint(a), 
 
 // A child slot's box, stored as (lo.xy, lo.z + index, hi.xy, hi.z + count) from 64-bit word w0.
 void loadBox(uint64_t base, uint w0, out vec3 lo, out vec3 hi) {
+    if (kSiblingsFromTexels) {
+        int texel = int(w0 >> 1);  // two texels per 4-word slot
+        lo = uintBitsToFloat(imageLoad(nodeSlotTexels, texel).xyz);
+        hi = uintBitsToFloat(imageLoad(nodeSlotTexels, texel + 1).xyz);
+        return;
+    }
     if (kSlotsThroughBinding) {
         u64vec4 s = loadSlot(w0 >> 2);
         lo = vec3(uintBitsToFloat(unpackUint2x32(s.x)), uintBitsToFloat(unpackUint2x32(s.y).x));
@@ -137,14 +173,14 @@ void main() {
     if (k - lane >= n || n < 2u) return;  // whole subgroups; lanes past n stay for the shuffles
     bool valid = k < n;
     k = min(k, n - 1u);
-    uint rootSplit = BvhBuildHeaderRef(pc.header).h.rootSplit;
+    uint rootSplit = headerBinding.header.rootSplit;
     Words64 slots = Words64(pc.nodes);
     Uint64Array visits = Uint64Array(pc.visitWords);
     Words32 parents = Words32(pc.parents);
 
     // The leaf: its box and the deltas just outside its range [k, k].
     uint64_t code;
-    uint prim = mortonLoadKeyAndPrimId(pc.keys, pc.primIds, k, code);
+    uint prim = loadSortedKeyAndPrimId(k, code);
     // The triangle's vertex indices now, its vertices below: the gather then overlaps the neighbour loads
     // and deltas (spheres-1M bvh/hierarchy x0.98-0.99, both kernels in one process).
     uvec3 triangle = geometryTriangle(prim);
@@ -152,8 +188,8 @@ void main() {
     // The neighbours' codes from the neighbouring lanes; only the subgroup's end lanes load theirs.
     uint64_t codeLeft = packUint2x32(subgroupShuffle(unpackUint2x32(code), max(lane, 1u) - 1u));
     uint64_t codeRight = packUint2x32(subgroupShuffle(unpackUint2x32(code), min(lane + 1u, gl_SubgroupSize - 1u)));
-    if (lane == 0u) codeLeft = mortonLoadKey(pc.keys, max(k, 1u) - 1u);
-    if (lane + 1u == gl_SubgroupSize || k + 1u >= n) codeRight = mortonLoadKey(pc.keys, min(k + 1u, n - 1u));
+    if (lane == 0u) codeLeft = loadSortedKey(max(k, 1u) - 1u);
+    if (lane + 1u == gl_SubgroupSize || k + 1u >= n) codeRight = loadSortedKey(min(k + 1u, n - 1u));
     int deltaLeft = k > 0u ? delta(codeLeft, code, k - 1u, k) : -1;
     int deltaRight = k + 1u < n ? delta(code, codeRight, k, k + 1u) : -1;
     vec3 lo, hi;

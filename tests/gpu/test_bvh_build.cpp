@@ -304,7 +304,10 @@ TEST_F(BvhBuildTest, BoxGeometryBuildsTheTreeOfItsBoxes) {
 // bvh/morton counting the sort's first digits (LbvhBuilderTuning::fuseSortHistogram, on by default on CPU
 // devices) and the sort's own histogram kernel must give the same sorted keys and tree, at sizes that pick
 // different sort chunks (RadixSort::chunkSizeFor).
-TEST_F(BvhBuildTest, FusedFirstHistogramGivesTheSameTree) {
+// The CPU-device build (bvh/morton counts the first digits; bvh/sort and bvh/hierarchy read the codes, and
+// the climb the sibling slots, through texel views) against the one GPUs run (none of these): the same
+// sorted codes and the same tree.
+TEST_F(BvhBuildTest, CpuDevicePathsGiveTheSameTree) {
     for (uint32_t n : {1u, 2u, 1000u, 100003u, 300007u}) {
         const Soup s = randomSoup(n, 900 + n);
         GpuSceneGeometry geometry = GpuSceneGeometry::upload(ctx(), s.positions, s.triangles);
@@ -315,6 +318,9 @@ TEST_F(BvhBuildTest, FusedFirstHistogramGivesTheSameTree) {
             for (int fused = 0; fused < 2; ++fused) {
                 LbvhBuilderTuning tuning;
                 tuning.fuseSortHistogram = fused == 1;
+                tuning.sortKeysFromTexels = fused == 1;
+                tuning.hierarchyKeysFromTexels = fused == 1;
+                tuning.hierarchySiblingsFromTexels = fused == 1;
                 LbvhBuilder builder(ctx(), BuildOptions{BuilderKind::Karras, bits}, tuning);
                 GpuProfiler profiler(ctx());
                 CommandRecorder rec(ctx(), &profiler);
