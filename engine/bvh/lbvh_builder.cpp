@@ -198,12 +198,18 @@ void LbvhBuilder::reserve(uint32_t triangleCount) {
         const bool keysFromTexels = keysFit && tuning_.hierarchyKeysFromTexels.value_or(cpu);
         const bool nodesFit = tree.sizeBytes() / 16 <= ctx.info().maxTexelBufferElements;
         const bool siblingsFromTexels = nodesFit && tuning_.hierarchySiblingsFromTexels.value_or(cpu);
+        const uint32_t rows = tuning_.hierarchyRowsPerSubgroup != 0 ? tuning_.hierarchyRowsPerSubgroup
+                              : cpu                                 ? 2u
+                                                                    : 1u;
+        if (rows != 1 && rows != 2)
+            throw std::invalid_argument("LbvhBuilderTuning::hierarchyRowsPerSubgroup must be 1 or 2, not " +
+                                        std::to_string(rows));
         if (throughBinding != m.bottomUp->slotsThroughBinding() || splitSlots != m.bottomUp->splitSlots() ||
             keysFromTexels != m.bottomUp->keysFromTexels() ||
-            siblingsFromTexels != m.bottomUp->siblingsFromTexels())
+            siblingsFromTexels != m.bottomUp->siblingsFromTexels() || rows != m.bottomUp->rowsPerSubgroup())
             m.bottomUp.emplace(ctx, options_.mortonBits, options_.maxLeafSize > 1, throughBinding,
                                writesParents(options_), m.bottomUp->boxPairs(), splitSlots, keysFromTexels,
-                               siblingsFromTexels);
+                               siblingsFromTexels, rows);
         if (nodesFit) {
             m.nodeTexels = TexelBufferView(ctx, tree, VK_FORMAT_R32G32B32A32_UINT, 16, "bvh/node-texels");
         } else {
@@ -237,7 +243,7 @@ void LbvhBuilder::matchGeometry(const GpuSceneGeometry& geometry) {
         m.bottomUp.emplace(m.ctx, options_.mortonBits, options_.maxLeafSize > 1,
                            m.bottomUp->slotsThroughBinding(), writesParents(options_), geometry.boxPairs,
                            m.bottomUp->splitSlots(), m.bottomUp->keysFromTexels(),
-                           m.bottomUp->siblingsFromTexels());
+                           m.bottomUp->siblingsFromTexels(), m.bottomUp->rowsPerSubgroup());
 }
 
 void LbvhBuilder::record(CommandRecorder& rec, const GpuSceneGeometry& geometry) {

@@ -66,6 +66,10 @@ struct LbvhBuilderTuning {
     // karras: the climb reads the sibling's child slot through a storage texel view of the node array;
     // unset = the device's choice (on for CPU devices, where it was measured).
     std::optional<bool> hierarchySiblingsFromTexels;
+    // karras: rows of subgroup-size leaves per subgroup of lbvh_bottom_up, 1 or 2: with 2 each lane climbs
+    // from two leaves in turn, so the climb loop runs fewer iterations with idle lanes; 0 = the device's
+    // choice (2 on CPU devices, where it was measured).
+    uint32_t hierarchyRowsPerSubgroup = 0;
 };
 
 // bvh/sort's digit width by default: 10 bits (3 passes) for 30-bit codes on CPU devices, where a pass costs

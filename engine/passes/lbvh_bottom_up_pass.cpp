@@ -28,7 +28,8 @@ std::vector<BindingDesc> slotBindings() {
 
 LbvhBottomUpPass::LbvhBottomUpPass(const Context& ctx, uint32_t mortonBits, bool collapse,
                                    bool slotsThroughBinding, bool parentLinks, bool boxPairs,
-                                   uint32_t splitSlots, bool keysFromTexels, bool siblingsFromTexels)
+                                   uint32_t splitSlots, bool keysFromTexels, bool siblingsFromTexels,
+                                   uint32_t rowsPerSubgroup)
     : geometryLayout_(ctx, geometryTexelBindings(), "lbvh_bottom_up_pass/geometry-layout"),
       slotLayout_(ctx, slotBindings(), "lbvh_bottom_up_pass/slot-layout"),
       slotsThroughBinding_(slotsThroughBinding),
@@ -36,13 +37,14 @@ LbvhBottomUpPass::LbvhBottomUpPass(const Context& ctx, uint32_t mortonBits, bool
       splitSlots_(slotsThroughBinding ? splitSlots : 0),
       keysFromTexels_(keysFromTexels),
       siblingsFromTexels_(siblingsFromTexels),
+      rowsPerSubgroup_(rowsPerSubgroup),
       pipeline_(ctx, PipelineDesc{"bvh/lbvh_bottom_up",
                                   gpu::kBvhWorkgroupSize,
                                   sizeof(gpu::BvhBottomUpPush),
                                   {mortonBits, divergentBarriers(ctx), collapse ? 1u : 0u,
                                    slotsThroughBinding ? 1u : 0u, parentLinks ? 1u : 0u, boxPairs ? 1u : 0u,
                                    slotsThroughBinding ? splitSlots : 0u, keysFromTexels ? 1u : 0u,
-                                   siblingsFromTexels ? 1u : 0u},
+                                   siblingsFromTexels ? 1u : 0u, rowsPerSubgroup},
                                   {geometryLayout_.layout(), slotLayout_.layout()}}) {}
 
 uint32_t LbvhBottomUpPass::maxSlotsPerBinding(const Context& ctx) {
@@ -76,7 +78,10 @@ void LbvhBottomUpPass::record(CommandRecorder& rec, const gpu::BvhBottomUpPush& 
     rec.bindSet(geometry);
     rec.bindSet(slots, 1);
     rec.push(push);
-    rec.dispatchThreads(push.primCount);
+    // One row of subgroup-size leaves per subgroup, or two.
+    const uint64_t subgroup = rec.context().subgroupSize();
+    const uint64_t rowLeaves = subgroup * rowsPerSubgroup_;
+    rec.dispatchThreads(static_cast<uint32_t>((push.primCount + rowLeaves - 1) / rowLeaves * subgroup));
 }
 
 }  // namespace rt

@@ -26,12 +26,13 @@ public:
     // view of the nodes (two imageLoad) instead of the slot binding or address.
     LbvhBottomUpPass(const Context& ctx, uint32_t mortonBits, bool collapse, bool slotsThroughBinding,
                      bool parentLinks, bool boxPairs, uint32_t splitSlots = 0, bool keysFromTexels = false,
-                     bool siblingsFromTexels = false);
+                     bool siblingsFromTexels = false, uint32_t rowsPerSubgroup = 1);
     bool boxPairs() const { return boxPairs_; }
     bool slotsThroughBinding() const { return slotsThroughBinding_; }
     uint32_t splitSlots() const { return splitSlots_; }
     bool keysFromTexels() const { return keysFromTexels_; }
     bool siblingsFromTexels() const { return siblingsFromTexels_; }
+    uint32_t rowsPerSubgroup() const { return rowsPerSubgroup_; }
     // The most 32-byte slots one binding may hold: maxStorageBufferRange, in whole 256-byte steps so that
     // a second binding's offset is aligned on any device.
     static uint32_t maxSlotsPerBinding(const Context& ctx);
@@ -44,9 +45,9 @@ public:
     // Binding 4, an RGBA32UI storage texel view of `nodes` (any valid one without siblingsFromTexels).
     BindingSet makeSlotSet(const Context& ctx, const Buffer& nodes, const TexelBufferView& keys,
                            const Buffer& header, const TexelBufferView& nodeTexels) const;
-    // Binds, pushes and dispatches one thread per leaf (n >= 2); the caller owns the buffers, the barriers
-    // and the timing scope.
-    // `geometry` is a GpuSceneGeometry::texels set (engine/bvh/gpu_scene_geometry.h).
+    // Binds, pushes and dispatches one thread per leaf, or per two (rowsPerSubgroup 2), n >= 2; the caller
+    // owns the buffers, the barriers and the timing scope. `geometry` is a GpuSceneGeometry::texels set
+    // (engine/bvh/gpu_scene_geometry.h).
     void record(CommandRecorder& rec, const gpu::BvhBottomUpPush& push, VkDescriptorSet geometry,
                 VkDescriptorSet slots) const;
 
@@ -58,6 +59,7 @@ private:
     uint32_t splitSlots_;
     bool keysFromTexels_;
     bool siblingsFromTexels_;
+    uint32_t rowsPerSubgroup_;
     ComputePipeline pipeline_;
 };
 

@@ -85,6 +85,8 @@ layout(set = 1, binding = 3, std140) uniform HeaderBinding { BvhBuildHeader head
 // of the sibling's slot (kSiblingsFromTexels): an imageLoad is a gather on lavapipe, a storage-buffer load a
 // loop over the lanes with a stalled reload per lane. bvh/hierarchy x0.88.
 layout(constant_id = 10) const bool kSiblingsFromTexels = false;
+// Rows of leaves per subgroup, 1 or 2 (LbvhBottomUpPass): with 2 each lane climbs from two leaves in turn.
+layout(constant_id = 11) const uint kRowsPerSubgroup = 1;
 layout(set = 1, binding = 4, rgba32ui) coherent readonly uniform uimageBuffer nodeSlotTexels;
 
 uint64_t loadSortedKey(uint i) {
@@ -166,18 +168,23 @@ void writeChildSlot(Words64 slots, uint node, bool left, vec3 lo, vec3 hi, uint 
     slots.v[w + 3u] = slot.w;
 }
 
-void main() {
-    uint k = linearInvocationIndex();
-    uint n = pc.primCount;
-    uint lane = gl_SubgroupInvocationID;
-    if (k - lane >= n || n < 2u) return;  // whole subgroups; lanes past n stay for the shuffles
-    bool valid = k < n;
-    k = min(k, n - 1u);
-    uint rootSplit = headerBinding.header.rootSplit;
-    Words64 slots = Words64(pc.nodes);
-    Uint64Array visits = Uint64Array(pc.visitWords);
-    Words32 parents = Words32(pc.parents);
+// A lane's state after the leaf step and the in-subgroup rounds: the node it holds, and whether it climbs
+// on from there.
+struct Climber {
+    vec3 lo, hi;
+    uint l, r;        // the node's leaf range
+    uint ref, count;  // its slot's index and count fields
+    uint height;
+    int deltaLeft, deltaRight;
+    bool climb;  // the climb must take the node on to its parent
+    bool root;   // the node is the root
+};
 
+// The leaf step and the in-subgroup rounds for leaf k, one of a row of gl_SubgroupSize consecutive leaves
+// held by the subgroup's lanes in order. Uniform control flow: every lane calls it, valid or not (the rounds
+// shuffle); lanes past n hold a copy of leaf n - 1 and no node.
+Climber leafPhase(uint k, bool valid, uint n, uint rootSplit, Words64 slots, Words32 parents) {
+    uint lane = gl_SubgroupInvocationID;
     // The leaf: its box and the deltas just outside its range [k, k].
     uint64_t code;
     uint prim = loadSortedKeyAndPrimId(k, code);
@@ -292,47 +299,99 @@ void main() {
             }
         }
     }
-    bool climb = head;
+    Climber c;
+    c.lo = lo;
+    c.hi = hi;
+    c.l = l;
+    c.r = r;
+    c.ref = ref;
+    c.count = count;
+    c.height = height;
+    c.deltaLeft = deltaLeft;
+    c.deltaRight = deltaRight;
+    c.climb = head;
+    c.root = root;
+    return c;
+}
 
-    for (uint step = 0u; climb && step < kMaxSteps; ++step) {
-        bool left = deltaRight > deltaLeft;  // the parent splits at r (we are its left child) or at l - 1
-        uint node = bvhCanonicalId(left ? r : l - 1u, rootSplit);
-        uint w = 8u * node + (left ? 0u : 4u);
-        writeChildSlot(slots, node, left, lo, hi, ref, count);
-        if (kParentLinks && count == 0u) parents.v[ref] = node | (left ? 0u : kBvhParentRightBit);
-        // (far end, (delta there + 1) | (height + 1) << 8): never 0, as height + 1 >= 1. Deltas stay
-        // below 96 and heights below kMaxSteps + 2, so each fits its byte.
-        uint farDelta = uint((left ? deltaLeft : deltaRight) + 1);  // + 1: -1 past either end
-        uint64_t mine = packUint2x32(uvec2(left ? l : r, farDelta | ((height + 1u) << 8)));
-        if (kDivergentBarriers) memoryBarrierBuffer();  // release the slot just written
-        uvec2 theirs = unpackUint2x32(atomicExchange(visits.v[node], mine));
-        if (theirs.y == 0u) break;  // the other child finishes this node
-        if (kDivergentBarriers) memoryBarrierBuffer();  // acquire the sibling's
-        uvec2 far = uvec2(theirs.x, theirs.y & 0xFFu);
-        uint sibling = theirs.y >> 8;  // its height + 1
-        vec3 siblingLo, siblingHi;
-        loadBox(pc.nodes, w ^ 4u, siblingLo, siblingHi);
-        lo = min(lo, siblingLo);
-        hi = max(hi, siblingHi);
-        if (left) {
-            r = far.x;
-            deltaRight = int(far.y) - 1;
-        } else {
-            l = far.x;
-            deltaLeft = int(far.y) - 1;
-        }
-        height = 1u + max(height, sibling - 1u);
-        ref = node;
-        count = 0u;
-        if (kCollapse) {
-            // The root always stays a node: the layout has no leaf roots.
-            UintArray(pc.keep).v[node] = node == 0u || r - l + 1u > pc.maxLeafSize ? 1u : 0u;
-            Words64(pc.ranges).v[node] = packUint2x32(uvec2(l, r));
-        }
-        if (node == 0u) {
-            root = true;
-            break;
-        }
+// One step of the climb: writes c's slot into its parent and exchanges the parent's visit word. Returns
+// false when this lane stops: the sibling has not arrived yet (it finishes the parent), or c became the root.
+bool climbStep(inout Climber c, uint rootSplit, Words64 slots, Words32 parents, Uint64Array visits) {
+    bool left = c.deltaRight > c.deltaLeft;  // the parent splits at r (we are its left child) or at l - 1
+    uint node = bvhCanonicalId(left ? c.r : c.l - 1u, rootSplit);
+    uint w = 8u * node + (left ? 0u : 4u);
+    writeChildSlot(slots, node, left, c.lo, c.hi, c.ref, c.count);
+    if (kParentLinks && c.count == 0u) parents.v[c.ref] = node | (left ? 0u : kBvhParentRightBit);
+    // (far end, (delta there + 1) | (height + 1) << 8): never 0, as height + 1 >= 1. Deltas stay below 96
+    // and heights below kMaxSteps + 2, so each fits its byte.
+    uint farDelta = uint((left ? c.deltaLeft : c.deltaRight) + 1);  // + 1: -1 past either end
+    uint64_t mine = packUint2x32(uvec2(left ? c.l : c.r, farDelta | ((c.height + 1u) << 8)));
+    if (kDivergentBarriers) memoryBarrierBuffer();  // release the slot just written
+    uvec2 theirs = unpackUint2x32(atomicExchange(visits.v[node], mine));
+    if (theirs.y == 0u) return false;  // the other child finishes this node
+    if (kDivergentBarriers) memoryBarrierBuffer();  // acquire the sibling's
+    uvec2 far = uvec2(theirs.x, theirs.y & 0xFFu);
+    uint sibling = theirs.y >> 8;  // its height + 1
+    vec3 siblingLo, siblingHi;
+    loadBox(pc.nodes, w ^ 4u, siblingLo, siblingHi);
+    c.lo = min(c.lo, siblingLo);
+    c.hi = max(c.hi, siblingHi);
+    if (left) {
+        c.r = far.x;
+        c.deltaRight = int(far.y) - 1;
+    } else {
+        c.l = far.x;
+        c.deltaLeft = int(far.y) - 1;
     }
-    if (root) BvhBuildHeaderRef(pc.header).h.treeHeight = height;
+    c.height = 1u + max(c.height, sibling - 1u);
+    c.ref = node;
+    c.count = 0u;
+    if (kCollapse) {
+        // The root always stays a node: the layout has no leaf roots.
+        UintArray(pc.keep).v[node] = node == 0u || c.r - c.l + 1u > pc.maxLeafSize ? 1u : 0u;
+        Words64(pc.ranges).v[node] = packUint2x32(uvec2(c.l, c.r));
+    }
+    c.root = node == 0u;
+    return !c.root;
+}
+
+void main() {
+    uint n = pc.primCount;
+    uint lane = gl_SubgroupInvocationID;
+    // The subgroup's leaves: kRowsPerSubgroup rows of gl_SubgroupSize consecutive leaves.
+    uint first = (linearInvocationIndex() - lane) * kRowsPerSubgroup;
+    if (first >= n || n < 2u) return;  // whole subgroups
+    uint rootSplit = headerBinding.header.rootSplit;
+    Words64 slots = Words64(pc.nodes);
+    Uint64Array visits = Uint64Array(pc.visitWords);
+    Words32 parents = Words32(pc.parents);
+    uint kA = first + lane;
+    Climber a = leafPhase(min(kA, n - 1u), kA < n, n, rootSplit, slots, parents);
+    Climber b = a;
+    b.climb = false;
+    b.root = false;
+    if (kRowsPerSubgroup == 2u && first + gl_SubgroupSize < n) {  // uniform in the subgroup
+        uint kB = kA + gl_SubgroupSize;
+        b = leafPhase(min(kB, n - 1u), kB < n, n, rootSplit, slots, parents);
+    }
+    // Each lane climbs from its row-A node, then from its row-B node: the loop runs as many iterations as
+    // the busiest lane's two climbs together, where two subgroups would each run their own busiest climb.
+    // On lavapipe an iteration costs the same for idle lanes (the visit exchange's lane loop stalls on
+    // each): spheres-1M bvh/hierarchy x0.93-0.95 with two rows (docs/bvh.md, "Round 5").
+    bool root = a.root || b.root;
+    uint rootHeight = a.root ? a.height : b.height;
+    Climber c = a.climb ? a : b;
+    bool next = a.climb && b.climb;  // b still waits
+    bool climbing = a.climb || b.climb;
+    for (uint step = 0u; climbing && step < kRowsPerSubgroup * kMaxSteps; ++step) {
+        if (climbStep(c, rootSplit, slots, parents, visits)) continue;
+        if (c.root) {
+            root = true;
+            rootHeight = c.height;
+        }
+        climbing = next;
+        c = next ? b : c;
+        next = false;
+    }
+    if (root) BvhBuildHeaderRef(pc.header).h.treeHeight = rootHeight;
 }

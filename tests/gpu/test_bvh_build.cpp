@@ -301,14 +301,13 @@ TEST_F(BvhBuildTest, BoxGeometryBuildsTheTreeOfItsBoxes) {
     EXPECT_THROW(GpuSceneGeometry::fromBoxes(ctx(), nan), std::invalid_argument);
 }
 
-// bvh/morton counting the sort's first digits (LbvhBuilderTuning::fuseSortHistogram, on by default on CPU
-// devices) and the sort's own histogram kernel must give the same sorted keys and tree, at sizes that pick
-// different sort chunks (RadixSort::chunkSizeFor).
-// The CPU-device build (bvh/morton counts the first digits; bvh/sort and bvh/hierarchy read the codes, and
-// the climb the sibling slots, through texel views) against the one GPUs run (none of these): the same
-// sorted codes and the same tree.
+// The CPU-device build (LbvhBuilderTuning's defaults there: bvh/morton counts the sort's first digits;
+// bvh/sort and bvh/hierarchy read the codes, and the climb the sibling slots, through texel views; two rows
+// of leaves per subgroup) against the one GPUs run (none of these) must give the same sorted keys and tree,
+// at sizes that pick different sort chunks (RadixSort::chunkSizeFor) and leave the second row empty,
+// partial or full.
 TEST_F(BvhBuildTest, CpuDevicePathsGiveTheSameTree) {
-    for (uint32_t n : {1u, 2u, 1000u, 100003u, 300007u}) {
+    for (uint32_t n : {1u, 2u, 9u, 17u, 1000u, 100003u, 300007u}) {
         const Soup s = randomSoup(n, 900 + n);
         GpuSceneGeometry geometry = GpuSceneGeometry::upload(ctx(), s.positions, s.triangles);
         for (uint32_t bits : {30u, 63u}) {
@@ -321,6 +320,7 @@ TEST_F(BvhBuildTest, CpuDevicePathsGiveTheSameTree) {
                 tuning.sortKeysFromTexels = fused == 1;
                 tuning.hierarchyKeysFromTexels = fused == 1;
                 tuning.hierarchySiblingsFromTexels = fused == 1;
+                tuning.hierarchyRowsPerSubgroup = fused == 1 ? 2 : 1;
                 LbvhBuilder builder(ctx(), BuildOptions{BuilderKind::Karras, bits}, tuning);
                 GpuProfiler profiler(ctx());
                 CommandRecorder rec(ctx(), &profiler);
