@@ -53,24 +53,32 @@ RgbaImage PreviewRenderer::render(const scene::Scene& scene, const PreviewSettin
     auto uploadStart = std::chrono::steady_clock::now();
     GpuSceneGeometry geometry = GpuSceneGeometry::upload(ctx, scene);
 
-    std::vector<glm::vec4> normals(scene.normals.size());
-    for (size_t i = 0; i < normals.size(); ++i) normals[i] = glm::vec4(scene.normals[i], 0.0f);
-    Buffer normalBuffer(ctx, normals.size() * sizeof(glm::vec4), MemoryUsage::DeviceLocal, "scene/normals");
+    // The shade pass reads these as texels (engine/passes/preview_shade_pass.h): each holds at least one.
+    constexpr VkBufferUsageFlags kTexels = VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
+    std::vector<glm::vec4> normals(std::max<size_t>(scene.normals.size(), 1), glm::vec4(0.0f));
+    for (size_t i = 0; i < scene.normals.size(); ++i) normals[i] = glm::vec4(scene.normals[i], 0.0f);
+    Buffer normalBuffer(ctx, normals.size() * sizeof(glm::vec4), MemoryUsage::DeviceLocal, "scene/normals",
+                        kTexels);
     normalBuffer.upload(normals);
-    Buffer materialIds(ctx, scene.triangleMaterials.size() * 4, MemoryUsage::DeviceLocal, "scene/triangle-materials");
-    materialIds.upload(scene.triangleMaterials);
+    std::vector<uint32_t> triangleMaterials = scene.triangleMaterials;
+    if (triangleMaterials.empty()) triangleMaterials.push_back(0);
+    Buffer materialIds(ctx, triangleMaterials.size() * 4, MemoryUsage::DeviceLocal,
+                       "scene/triangle-materials", kTexels);
+    materialIds.upload(triangleMaterials);
     std::vector<gpu::PreviewMaterial> materials;
     for (const scene::Material& m : scene.materials)
         materials.push_back({m.baseColorFactor, glm::vec4(m.emissive, 0.0f)});
+    if (materials.empty()) materials.push_back({glm::vec4(0.0f), glm::vec4(0.0f)});
     Buffer materialBuffer(ctx, materials.size() * sizeof(gpu::PreviewMaterial), MemoryUsage::DeviceLocal,
-                          "scene/preview-materials");
+                          "scene/preview-materials", kTexels);
     materialBuffer.upload(materials);
     if (times) times->add("scene/upload", msSince(uploadStart), "host");
 
     const uint64_t pixels = static_cast<uint64_t>(settings.width) * settings.height;
     RayBuffer rays(ctx, static_cast<uint32_t>(pixels), "frame/rays");
-    Buffer hits(ctx, pixels * sizeof(gpu::Hit), MemoryUsage::DeviceLocal, "frame/hits");
-    Buffer image(ctx, pixels * 16, MemoryUsage::DeviceLocal, "frame/image");
+    Buffer hits(ctx, pixels * sizeof(gpu::Hit), MemoryUsage::DeviceLocal, "frame/hits", kTexels);
+    Buffer image(ctx, pixels * 16, MemoryUsage::DeviceLocal, "frame/image", kTexels);
+    PreviewShadeInputs shadeInputs(ctx, hits, normalBuffer, materialIds, materialBuffer, image);
 
     CommandRecorder rec(ctx, profiler);
     impl_->builder.record(rec, geometry);
@@ -86,12 +94,6 @@ RgbaImage PreviewRenderer::render(const scene::Scene& scene, const PreviewSettin
     }
 
     gpu::PreviewShadePush shadePush{};
-    shadePush.rays = rays.buffer().address();
-    shadePush.hits = hits.address();
-    shadePush.normals = normalBuffer.address();
-    shadePush.triangles = geometry.triangles.address();
-    shadePush.triangleMaterials = materialIds.address();
-    shadePush.materials = materialBuffer.address();
     shadePush.image = image.address();
     shadePush.environment = glm::vec4(scene.environment.radiance, 0.0f);
     shadePush.pixelCount = static_cast<uint32_t>(pixels);
@@ -110,7 +112,7 @@ RgbaImage PreviewRenderer::render(const scene::Scene& scene, const PreviewSettin
             rec.barrier();
             impl_->trace->record(rec, traceGeometry.view(), launch);
             rec.barrier();
-            impl_->shade.record(rec, shadePush);
+            impl_->shade.record(rec, shadePush, geometry.texels.set(), rays.set(), shadeInputs);
             rec.barrier();
         }
     }

@@ -30,14 +30,12 @@ struct PreviewMaterial {
     vec4 emissive;   // rgb radiance, w unused
 };
 
+// The shade pass reads its inputs through texel views (engine/passes/preview_shade_pass.h): the scene's
+// geometry texels (set 0), the rays (set 1, a RayBuffer) and set 2 = binding 0 hits (gpu::Hit as RGBA32UI),
+// 1 vec4 normal per vertex (world space), 2 uint material id per triangle, 3 PreviewMaterial per material
+// (two RGBA32F texels), 4 the image accumulated so far.
 struct PreviewShadePush {
-    RtDeviceAddress rays;               // pixelCount gpu::Ray
-    RtDeviceAddress hits;               // pixelCount gpu::Hit
-    RtDeviceAddress normals;            // vec4 per vertex, world space
-    RtDeviceAddress triangles;          // uvec4 per triangle (xyz = vertex indices)
-    RtDeviceAddress triangleMaterials;  // uint per triangle
-    RtDeviceAddress materials;          // PreviewMaterial per material
-    RtDeviceAddress image;              // pixelCount vec4, accumulated: image += weight * radiance
+    RtDeviceAddress image;  // pixelCount vec4, accumulated: image += weight * radiance
     RtDeviceAddress pad0;
     vec4 environment;  // rgb radiance seen by rays that miss
     uint pixelCount;
@@ -51,6 +49,6 @@ RT_GPU_END
 #ifdef __cplusplus
 static_assert(sizeof(rt::gpu::CameraRaysPush) == 96);
 static_assert(sizeof(rt::gpu::PreviewMaterial) == 32);
-static_assert(sizeof(rt::gpu::PreviewShadePush) == 96);
+static_assert(sizeof(rt::gpu::PreviewShadePush) == 48);
 #endif
 #endif
