@@ -31,6 +31,17 @@ bool writesParents(const BuildOptions& o) {
     return o.parentLinks || o.maxLeafSize > 1;
 }
 
+// A view of `buffer`, or where it holds more texels than a view may (fits false) of a one-texel
+// placeholder made on first use: lbvh_bottom_up's set needs a valid view even where the pass reads by address.
+TexelBufferView viewOrPlaceholder(const Context& ctx, const Buffer& buffer, bool fits, Buffer& placeholder,
+                                  VkBufferUsageFlags usage, VkFormat format, VkDeviceSize texelBytes,
+                                  const std::string& name) {
+    if (fits) return TexelBufferView(ctx, buffer, format, texelBytes, name);
+    if (placeholder.sizeBytes() == 0)
+        placeholder = Buffer(ctx, texelBytes, MemoryUsage::DeviceLocal, name + "-placeholder", usage);
+    return TexelBufferView(ctx, placeholder, format, texelBytes, name);
+}
+
 }  // namespace
 
 struct LbvhBuilder::Impl {
@@ -210,24 +221,12 @@ void LbvhBuilder::reserve(uint32_t triangleCount) {
             m.bottomUp.emplace(ctx, options_.mortonBits, options_.maxLeafSize > 1, throughBinding,
                                writesParents(options_), m.bottomUp->boxPairs(), splitSlots, keysFromTexels,
                                siblingsFromTexels, rows);
-        if (nodesFit) {
-            m.nodeTexels = TexelBufferView(ctx, tree, VK_FORMAT_R32G32B32A32_UINT, 16, "bvh/node-texels");
-        } else {
-            if (m.placeholderNodes.sizeBytes() == 0)
-                m.placeholderNodes =
-                    Buffer(ctx, 16, local, "bvh/placeholder-nodes", VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT);
-            m.nodeTexels =
-                TexelBufferView(ctx, m.placeholderNodes, VK_FORMAT_R32G32B32A32_UINT, 16, "bvh/node-texels");
-        }
-        if (keysFit) {
-            m.sortedKeysView = TexelBufferView(ctx, m.keys, VK_FORMAT_R32G32_UINT, 8, "bvh/keys-view");
-        } else {
-            if (m.placeholderKeys.sizeBytes() == 0)
-                m.placeholderKeys =
-                    Buffer(ctx, 16, local, "bvh/placeholder-keys", VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT);
-            m.sortedKeysView =
-                TexelBufferView(ctx, m.placeholderKeys, VK_FORMAT_R32G32_UINT, 8, "bvh/keys-view");
-        }
+        m.nodeTexels = viewOrPlaceholder(ctx, tree, nodesFit, m.placeholderNodes,
+                                         VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT, VK_FORMAT_R32G32B32A32_UINT, 16,
+                                         "bvh/node-texels");
+        m.sortedKeysView = viewOrPlaceholder(ctx, m.keys, keysFit, m.placeholderKeys,
+                                             VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, VK_FORMAT_R32G32_UINT, 8,
+                                             "bvh/keys-view");
         m.slotSet = m.bottomUp->makeSlotSet(ctx, tree, m.sortedKeysView, m.header, m.nodeTexels);
     }
     m.capacity = static_cast<uint32_t>(n);

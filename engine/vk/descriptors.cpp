@@ -138,18 +138,20 @@ void BindingSet::writeStorageBuffer(uint32_t binding, const Buffer& buffer, VkDe
                                     VkDeviceSize range) {
     if (range > ctx_->info().maxStorageBufferRange)
         throw std::logic_error("BindingSet::writeStorageBuffer: range above maxStorageBufferRange");
-    VkDescriptorBufferInfo info{buffer.handle(), offset, range};
-    VkWriteDescriptorSet write = describe(binding, 0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
-    write.pBufferInfo = &info;
-    vkUpdateDescriptorSets(ctx_->device(), 1, &write, 0, nullptr);
+    writeBuffer(binding, buffer, offset, range, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
 }
 
 void BindingSet::writeUniformBuffer(uint32_t binding, const Buffer& buffer, VkDeviceSize offset,
                                     VkDeviceSize range) {
     if (range > ctx_->info().maxUniformBufferRange)
         throw std::logic_error("BindingSet::writeUniformBuffer: range above maxUniformBufferRange");
+    writeBuffer(binding, buffer, offset, range, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER);
+}
+
+void BindingSet::writeBuffer(uint32_t binding, const Buffer& buffer, VkDeviceSize offset, VkDeviceSize range,
+                             VkDescriptorType type) {
     VkDescriptorBufferInfo info{buffer.handle(), offset, range};
-    VkWriteDescriptorSet write = describe(binding, 0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER);
+    VkWriteDescriptorSet write = describe(binding, 0, type);
     write.pBufferInfo = &info;
     vkUpdateDescriptorSets(ctx_->device(), 1, &write, 0, nullptr);
 }

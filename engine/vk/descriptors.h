@@ -77,6 +77,8 @@ public:
 
 private:
     void release();
+    void writeBuffer(uint32_t binding, const Buffer& buffer, VkDeviceSize offset, VkDeviceSize range,
+                     VkDescriptorType type);
     // One descriptor of `type` at (binding, arrayElement) of this set; the caller points it at the resource.
     VkWriteDescriptorSet describe(uint32_t binding, uint32_t arrayElement, VkDescriptorType type) const;
     const Context* ctx_ = nullptr;
