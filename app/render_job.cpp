@@ -107,7 +107,15 @@ RenderResult runRenderJob(const Context& ctx, const CliOptions& options) {
                              "not sampled yet\n", scene.environment.equirectMap->string().c_str());
     if (options.sceneStats && !options.quiet) std::printf("%s\n", scene::formatLoadStats(scene).c_str());
 
-    uint64_t frameBytes = static_cast<uint64_t>(options.width) * options.height * 64;  // rays, hits, image
+    const uint64_t pixels = static_cast<uint64_t>(options.width) * options.height;
+    if (pixels > PreviewRenderer::maxPixels(ctx))
+        throw std::runtime_error(
+            "--width " + std::to_string(options.width) + " --height " + std::to_string(options.height) +
+            " is " + std::to_string(pixels) + " pixels, more than the " +
+            std::to_string(PreviewRenderer::maxPixels(ctx)) + " that " + ctx.info().name +
+            " can trace in one batch (maxTexelBufferElements " +
+            std::to_string(ctx.info().maxTexelBufferElements) + "); render a smaller image");
+    uint64_t frameBytes = pixels * 64;  // rays, hits, image
     if (std::string problem = sceneFitProblem(scene, frameBytes, ctx.info()); !problem.empty())
         throw std::runtime_error(problem);
 

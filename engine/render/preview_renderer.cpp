@@ -41,6 +41,10 @@ PreviewRenderer::PreviewRenderer(const Context& ctx, const BuildOptions& bvhOpti
 
 PreviewRenderer::~PreviewRenderer() = default;
 
+uint64_t PreviewRenderer::maxPixels(const Context& ctx) {
+    return ctx.info().maxTexelBufferElements / gpu::kTraceTexelsPerRay;
+}
+
 namespace {
 double msSince(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

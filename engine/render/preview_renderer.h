@@ -44,6 +44,10 @@ public:
     RgbaImage render(const scene::Scene& scene, const PreviewSettings& settings, GpuProfiler* profiler,
                      StageTimes* times, PreviewStats* stats = nullptr);
 
+    // The largest frame render() takes: its primary rays are one RayBuffer (two texels each) and the
+    // shade pass views the image as texels, both within the device's maxTexelBufferElements.
+    static uint64_t maxPixels(const Context& ctx);
+
 private:
     struct Impl;
     std::unique_ptr<Impl> impl_;

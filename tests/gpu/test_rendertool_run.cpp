@@ -110,6 +110,18 @@ TEST(RendertoolRun, TestPatternAndEveryBuilderRender) {
     std::filesystem::remove_all(dir);
 }
 
+// 16384 x 16384 is more primary rays than one batch's texel view holds on lavapipe (2^27 texels, two per
+// ray): refused with the limit and what to do, before any device memory is asked for.
+TEST(RendertoolRun, AFrameAboveTheBatchLimitIsRefusedWithTheLimit) {
+    auto dir = tempDir("bigframe");
+    auto r = run("", "-q --width 16384 --height 16384 -o " + (dir / "x.exr").string());
+    EXPECT_EQ(r.exitCode, 1) << r.output;
+    EXPECT_NE(r.output.find("maxTexelBufferElements"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("render a smaller image"), std::string::npos) << r.output;
+    EXPECT_TRUE(std::filesystem::is_empty(dir));
+    std::filesystem::remove_all(dir);
+}
+
 TEST(RendertoolRun, NoVulkanDriverIsOneSentenceWithTheFix) {
     auto dir = tempDir("nodriver");
     auto r = run("VK_DRIVER_FILES=/nonexistent/icd.json VK_ICD_FILENAMES=/nonexistent/icd.json",
