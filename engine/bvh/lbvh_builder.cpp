@@ -120,6 +120,9 @@ uint32_t defaultSortDigitBits(const Context& ctx, uint32_t mortonBits) {
 LbvhBuilder::LbvhBuilder(const Context& ctx, const BuildOptions& options, const LbvhBuilderTuning& tuning)
     : options_(options), tuning_(tuning) {
     validate(options_);
+    if (tuning_.hierarchyRowsPerSubgroup > 2)
+        throw std::invalid_argument("LbvhBuilderTuning::hierarchyRowsPerSubgroup must be 0, 1 or 2, not " +
+                                    std::to_string(tuning_.hierarchyRowsPerSubgroup));
     impl_ = std::make_unique<Impl>(ctx, options_, tuning_);
 }
 
@@ -212,9 +215,6 @@ void LbvhBuilder::reserve(uint32_t triangleCount) {
         const uint32_t rows = tuning_.hierarchyRowsPerSubgroup != 0 ? tuning_.hierarchyRowsPerSubgroup
                               : cpu                                 ? 2u
                                                                     : 1u;
-        if (rows != 1 && rows != 2)
-            throw std::invalid_argument("LbvhBuilderTuning::hierarchyRowsPerSubgroup must be 1 or 2, not " +
-                                        std::to_string(rows));
         if (throughBinding != m.bottomUp->slotsThroughBinding() || splitSlots != m.bottomUp->splitSlots() ||
             keysFromTexels != m.bottomUp->keysFromTexels() ||
             siblingsFromTexels != m.bottomUp->siblingsFromTexels() || rows != m.bottomUp->rowsPerSubgroup())

@@ -307,6 +307,9 @@ TEST_F(BvhBuildTest, BoxGeometryBuildsTheTreeOfItsBoxes) {
 // at sizes that pick different sort chunks (RadixSort::chunkSizeFor) and leave the second row empty,
 // partial or full.
 TEST_F(BvhBuildTest, CpuDevicePathsGiveTheSameTree) {
+    LbvhBuilderTuning badRows;
+    badRows.hierarchyRowsPerSubgroup = 3;
+    EXPECT_THROW(LbvhBuilder(ctx(), BuildOptions{BuilderKind::Karras, 30}, badRows), std::invalid_argument);
     for (uint32_t n : {1u, 2u, 9u, 17u, 1000u, 100003u, 300007u}) {
         const Soup s = randomSoup(n, 900 + n);
         GpuSceneGeometry geometry = GpuSceneGeometry::upload(ctx(), s.positions, s.triangles);
