@@ -45,7 +45,7 @@ PrimsShape scanShape(const Context& ctx) {
     // subgroup sums" step of lib/scan.glsl and switches coroutines at each barrier, so fewer subgroups per
     // tile measured 1.3-1.6x faster at 2^22.
     uint32_t subgroup = ctx.subgroupSize();
-    if (ctx.info().type == "CPU") return PrimsShape{std::max(64u, subgroup), 16};
+    if (ctx.info().isCpu()) return PrimsShape{std::max(64u, subgroup), 16};
     return PrimsShape{std::max(256u, subgroup), 8};
 }
 
@@ -59,7 +59,7 @@ SortShape sortShape(const Context& ctx) {
     // and each output line was written by several chunks (docs/prims.md).
     SortShape shape;
     shape.subgroupSize = ctx.subgroupSize();
-    bool cpu = ctx.info().type == "CPU";
+    bool cpu = ctx.info().isCpu();
     shape.rows = std::max(1u, (cpu ? 8192u : 2048u) / shape.subgroupSize);
     shape.subgroups = cpu ? 1 : std::clamp(256u / shape.subgroupSize, 1u, 8u);
     shape.matchWithShuffles = shape.subgroupSize <= 16;

@@ -21,6 +21,8 @@ struct DeviceInfo {
     uint32_t index = 0;
     std::string name;
     std::string type;  // "discrete GPU", "integrated GPU", "virtual GPU", "CPU", "other"
+    // A CPU device (lavapipe): passes pick the paths measured on it (lane-loop-free reads, narrow subgroups).
+    bool isCpu() const { return type == "CPU"; }
     std::string driverName;
     std::string driverInfo;
     uint32_t apiVersion = 0;
