@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numeric>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <thread>
@@ -82,9 +83,17 @@ struct Pair {
 };
 
 // Buffers sized once for the largest n; the pristine copies restore the unsorted input before each run.
+// The texel-path sorts read keys and keysAlt through views of the same buffers, one set pair per key width.
 struct Arrays {
     Buffer pristineKeys, pristineValues, keys, values, keysAlt, valuesAlt, scanOut, scratch;
+    std::optional<RadixKeyTexels> texels32, texels64;
 };
+
+RadixSortOptions texelSortOptions() {
+    RadixSortOptions o;
+    o.keysFromTexels = true;
+    return o;
+}
 
 class PrimsBench {
 public:
@@ -96,6 +105,7 @@ public:
           reporter_("prims", options, ctx),
           scan_(ctx),
           sort_(ctx),
+          texelSort_(ctx, texelSortOptions()),
           copy_(ctx) {}
 
     int run() {
@@ -129,12 +139,19 @@ private:
         VkDeviceSize keyBytes = VkDeviceSize(maxN) * 8, valueBytes = VkDeviceSize(maxN) * 4;
         a_.pristineKeys = Buffer(ctx_, keyBytes, MemoryUsage::DeviceLocal, "bench/pristine-keys");
         a_.pristineValues = Buffer(ctx_, valueBytes, MemoryUsage::DeviceLocal, "bench/pristine-values");
-        a_.keys = Buffer(ctx_, keyBytes, MemoryUsage::DeviceLocal, "bench/keys");
+        const VkBufferUsageFlags texelUsage = VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
+        a_.keys = Buffer(ctx_, keyBytes, MemoryUsage::DeviceLocal, "bench/keys", texelUsage);
         a_.values = Buffer(ctx_, valueBytes, MemoryUsage::DeviceLocal, "bench/values");
-        a_.keysAlt = Buffer(ctx_, keyBytes, MemoryUsage::DeviceLocal, "bench/keys-alt");
+        a_.keysAlt = Buffer(ctx_, keyBytes, MemoryUsage::DeviceLocal, "bench/keys-alt", texelUsage);
         a_.valuesAlt = Buffer(ctx_, valueBytes, MemoryUsage::DeviceLocal, "bench/values-alt");
         a_.scanOut = Buffer(ctx_, valueBytes, MemoryUsage::DeviceLocal, "bench/scan-out");
-        VkDeviceSize scratch = std::max(sort_.scratchBytes(maxN), scan_.scratchBytes(maxN));
+        // The 32-bit views see twice as many keys in the same bytes; their scratch is sized for that.
+        if (RadixKeyTexels::fits(ctx_, texelSort_, 2 * maxN)) {
+            a_.texels32.emplace(ctx_, texelSort_, a_.keys, a_.keysAlt, KeyWidth::Bits32, "bench/texels32");
+            a_.texels64.emplace(ctx_, texelSort_, a_.keys, a_.keysAlt, KeyWidth::Bits64, "bench/texels64");
+        }
+        VkDeviceSize scratch =
+            std::max({sort_.scratchBytes(maxN), texelSort_.scratchBytes(maxN), scan_.scratchBytes(maxN)});
         a_.scratch =
             Buffer(ctx_, std::max<VkDeviceSize>(scratch, 16), MemoryUsage::DeviceLocal, "bench/scratch");
     }
@@ -191,19 +208,35 @@ private:
         a_.pristineKeys.upload(keys.data(), VkDeviceSize(n) * sizeof(Key));
         a_.pristineValues.upload(values.data(), VkDeviceSize(n) * 4);
 
-        RadixSortBuffers buffers{a_.keys, a_.values, a_.keysAlt, a_.valuesAlt};
-        RadixSortResult result;
-        double ms = gpuMedian(
-            [&] {
-                rec_.copy(a_.pristineKeys, a_.keys, VkDeviceSize(n) * sizeof(Key));
-                rec_.copy(a_.pristineValues, a_.values, VkDeviceSize(n) * 4);
-                rec_.barrier();
-                result = sort_.record(rec_, buffers, wide ? KeyWidth::Bits64 : KeyWidth::Bits32, keyBits,
-                                      ElementCount::fromHost(n), a_.scratch);
-            },
-            "sort");
-        const Buffer& sortedValues = result.inAlternate ? a_.valuesAlt : a_.values;
-        std::vector<uint32_t> gpuValues = sortedValues.download<uint32_t>(n);
+        // The sort of the pristine pairs: by address (sort_), or with the keys through texel views and the
+        // counters and running offsets in storage texels (texelSort_, what the BVH build uses on CPU
+        // devices).
+        auto timeSort = [&](bool texels, std::vector<uint32_t>& sortedValues) {
+            RadixSortBuffers buffers{a_.keys, a_.values, a_.keysAlt, a_.valuesAlt};
+            if (texels) {
+                const RadixKeyTexels* views = wide ? &*a_.texels64 : &*a_.texels32;
+                buffers.keyTexels = views->keys();
+                buffers.keyAltTexels = views->keysAlt();
+                buffers.scratchTexels = views->scratchTexels();
+            }
+            const RadixSort& sort = texels ? texelSort_ : sort_;
+            RadixSortResult result;
+            double ms = gpuMedian(
+                [&] {
+                    rec_.copy(a_.pristineKeys, a_.keys, VkDeviceSize(n) * sizeof(Key));
+                    rec_.copy(a_.pristineValues, a_.values, VkDeviceSize(n) * 4);
+                    rec_.barrier();
+                    result = sort.record(rec_, buffers, wide ? KeyWidth::Bits64 : KeyWidth::Bits32, keyBits,
+                                         ElementCount::fromHost(n), a_.scratch);
+                },
+                "sort");
+            sortedValues = (result.inAlternate ? a_.valuesAlt : a_.values).download<uint32_t>(n);
+            return ms;
+        };
+        std::vector<uint32_t> gpuValues, texelValues;
+        double ms = timeSort(false, gpuValues);
+        const bool texels = a_.texels32.has_value();
+        double texelMs = texels ? timeSort(true, texelValues) : 0.0;
 
         std::vector<Pair<Key>> pairs;
         double stableMs = cpuMedian(
@@ -218,6 +251,7 @@ private:
         bool same = true;
         for (uint32_t i = 0; i < n && same; ++i) same = pairs[i].value == gpuValues[i];
         verify(same, name.c_str(), n);
+        if (texels) verify(texelValues == gpuValues, (name + "-texels").c_str(), n);
 
         std::vector<Key> cpuKeys;
         std::vector<uint32_t> cpuValues;
@@ -234,6 +268,16 @@ private:
                                  "-bit keys, uint32 values); baseline: wall clock";
         reporter_.report({name, n, "Mpairs/s", mpairs, "std::stable_sort", n / (stableMs * 1e3), note});
         reporter_.report({name, n, "Mpairs/s", mpairs, "cpu_lsd_radix_2threads", n / (radixMs * 1e3), note});
+        if (texels) {
+            const std::string texelNote =
+                "the same sort with keys through texel views and its counters and "
+                "running offsets in storage texels (the BVH build's path on CPU "
+                "devices); baseline: the address path, same run";
+            reporter_.report(
+                {name + "-texels", n, "Mpairs/s", n / (texelMs * 1e3), name + "-address", mpairs, texelNote});
+            reporter_.report({name + "-texels", n, "Mpairs/s", n / (texelMs * 1e3), "std::stable_sort",
+                              n / (stableMs * 1e3), note});
+        }
         double bytesPerPass = 2.0 * double(n) * (sizeof(Key) + 4);
         double sortGBs = sort_.passCount(keyBits) * bytesPerPass / (ms * 1e6);
         reporter_.report({name + "_traffic", n, "GB/s", sortGBs, "copy_shader", copyGBs,
@@ -253,6 +297,7 @@ private:
     Reporter reporter_;
     PrefixScan scan_;
     RadixSort sort_;
+    RadixSort texelSort_;
     DeviceCopy copy_;
     Arrays a_;
     bool failed_ = false;

@@ -50,9 +50,10 @@ struct LbvhBuilder::Impl {
           bounds(c),
           sort(c, RadixSortOptions{.digitBits = t.sortDigitBits != 0 ? t.sortDigitBits
                                                                      : defaultSortDigitBits(c, o.mortonBits),
-                                   .keysFromTexels = t.sortKeysFromTexels.value_or(c.info().type == "CPU")}),
-          fusion(t.fuseSortHistogram.value_or(c.info().type == "CPU")
-                     ? MortonHistogramFusion{1u << sort.digitBits(), sort.subgroupsPerWorkgroup()}
+                                   .keysFromTexels = t.sortKeysFromTexels.value_or(c.info().isCpu())}),
+          fusion(t.fuseSortHistogram.value_or(c.info().isCpu())
+                     ? MortonHistogramFusion{1u << sort.digitBits(), sort.subgroupsPerWorkgroup(),
+                                             sort.buildsTexelPasses()}
                      : MortonHistogramFusion{}),
           morton(c, o.mortonBits, /* boxPairs = */ false, fusion) {
         if (o.builder == BuilderKind::SplitList) {
@@ -103,6 +104,8 @@ struct LbvhBuilder::Impl {
     std::optional<RadixKeyTexels> keyTexels;  // bvh/keys and bvh/keys-alt as texels, for bvh/sort
     TexelBufferView sortedKeysView;           // karras: bvh/keys as RG32UI texels, for lbvh_bottom_up
     Buffer placeholderKeys;                   // what sortedKeysView views when bvh/keys is too long for it
+    TexelBufferView visitTexels;              // karras: bvh/visit-counts as R32UI storage texels
+    Buffer placeholderVisits;                 // what visitTexels views when the pass exchanges by address
     TexelBufferView nodeTexels;               // karras: the tree's node array as RGBA32UI storage texels
     Buffer placeholderNodes;                  // what nodeTexels views when the array is too long for it
 
@@ -114,7 +117,7 @@ struct LbvhBuilder::Impl {
 };
 
 uint32_t defaultSortDigitBits(const Context& ctx, uint32_t mortonBits) {
-    return ctx.info().type == "CPU" && mortonBits == 30 ? 10u : 8u;
+    return ctx.info().isCpu() && mortonBits == 30 ? 10u : 8u;
 }
 
 LbvhBuilder::LbvhBuilder(const Context& ctx, const BuildOptions& options, const LbvhBuilderTuning& tuning)
@@ -141,12 +144,19 @@ void LbvhBuilder::reserve(uint32_t triangleCount) {
     const uint64_t deviceBytes = m.ctx.info().deviceLocalBytes();
     const bool split = options_.builder == BuilderKind::SplitList;
     const bool karras = options_.builder == BuilderKind::Karras;
+    // karras: the visit words as 32-bit texels with two far ends beside each (lbvh_bottom_up.comp), where
+    // the device's choice or the tuning asks for it and a view may hold them.
+    const bool cpu = m.ctx.info().isCpu();
+    const bool visitsAsTexels = karras && inner * 3 <= m.ctx.info().maxTexelBufferElements &&
+                                tuning_.hierarchyVisitsAsTexels.value_or(cpu);
+    const uint64_t visitBytes = karras ? (visitsAsTexels ? 12 : 8) : 4;
     // Per triangle: keys twice, ids (twice when they are the sort's values), (split list) leaf parents; per
-    // inner node: (split list) build node and visit count or (karras) 64-bit visit word, node, parent.
+    // inner node: (split list) build node and visit count or (karras) visit word(s), node, parent.
     uint64_t need = 48 + n * (2 * keyBytes + (sortIds ? 8 : 4) + (split ? 4 : 0)) +
-                    inner * ((split ? 24 + 4 : 0) + (karras ? 8 : 0) + 64 + 4) +
+                    inner * ((split ? 24 : 0) + (m.ploc ? 0 : visitBytes) + 64 + 4) +
                     (options_.maxLeafSize > 1 ? inner * (64 + 4 + 8 + 4 + 4) : 0) +
-                    m.sort.scratchBytes(static_cast<uint32_t>(n));
+                    m.sort.scratchBytes(static_cast<uint32_t>(n)) +
+                    (m.sort.buildsTexelPasses() ? m.sort.scratchTexels(static_cast<uint32_t>(n)) * 4 : 0);
     if (m.splitList) need += m.splitList->requiredBytes(static_cast<uint32_t>(n), m.sort);
     if (m.ploc) need += m.ploc->requiredBytes(static_cast<uint32_t>(n));
     if (deviceBytes > 0 && need > deviceBytes)
@@ -159,19 +169,26 @@ void LbvhBuilder::reserve(uint32_t triangleCount) {
     m.slotSet = BindingSet();
     m.sortedKeysView = TexelBufferView();
     m.nodeTexels = TexelBufferView();
+    m.visitTexels = TexelBufferView();
     for (Buffer* b : m.all()) *b = Buffer();
     const Context& ctx = m.ctx;
     const auto local = MemoryUsage::DeviceLocal;
     // Uniform usage: lbvh_bottom_up reads rootSplit through a uniform-buffer binding.
     m.header =
         Buffer(ctx, sizeof(gpu::BvhBuildHeader), local, "bvh/header", VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
-    const bool keysFit = RadixKeyTexels::fits(ctx, static_cast<uint32_t>(n));
+    const bool keysFit = RadixKeyTexels::fits(ctx, m.sort, static_cast<uint32_t>(n));
     const bool keyTexels = m.sort.buildsTexelPasses() && keysFit;
     const VkBufferUsageFlags keyUsage = keyTexels || karras ? VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT : 0;
     m.keys = Buffer(ctx, n * keyBytes, local, "bvh/keys", keyUsage);
     m.primIds = Buffer(ctx, n * 4, local, "bvh/prim-ids");
     m.keysAlt = Buffer(ctx, n * keyBytes, local, "bvh/keys-alt", keyUsage);
-    if (keyTexels) m.keyTexels.emplace(ctx, m.keys, m.keysAlt, KeyWidth::Bits64, "bvh/key-texels");
+    if (keyTexels) m.keyTexels.emplace(ctx, m.sort, m.keys, m.keysAlt, KeyWidth::Bits64, "bvh/key-texels");
+    // Per-lane counting in bvh/morton needs the key texels' scratch; keys too many for a texel view (above
+    // maxTexelBufferElements) leave the first histogram to the sort.
+    if (m.fusion.perLaneCounters && !keyTexels) {
+        m.fusion = MortonHistogramFusion{};
+        m.morton = MortonCodesPass(ctx, options_.mortonBits, m.morton.boxPairs(), m.fusion);
+    }
     if (sortIds) m.primIdsAlt = Buffer(ctx, n * 4, local, "bvh/prim-ids-alt");
     m.sortScratch = Buffer(ctx, std::max<uint64_t>(m.sort.scratchBytes(static_cast<uint32_t>(n)), 16), local,
                            "bvh/sort-scratch");
@@ -179,8 +196,11 @@ void LbvhBuilder::reserve(uint32_t triangleCount) {
         m.buildNodes = Buffer(ctx, inner * sizeof(gpu::BvhBuildNode), local, "bvh/build-nodes");
         m.leafParents = Buffer(ctx, n * 4, local, "bvh/leaf-parents");
     }
-    // karras: 64-bit visit words (lbvh_bottom_up.comp); split list: 32-bit visit counts (lbvh_boxes.comp).
-    if (!m.ploc) m.visitCounts = Buffer(ctx, inner * (karras ? 8 : 4), local, "bvh/visit-counts");
+    // karras: visit words (lbvh_bottom_up.comp), storage texel usage for visitsAsTexels; split list:
+    // 32-bit visit counts (lbvh_boxes.comp).
+    if (!m.ploc)
+        m.visitCounts = Buffer(ctx, inner * visitBytes, local, "bvh/visit-counts",
+                               visitsAsTexels ? VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT : 0);
     // Texel usage: traversal views these nodes in place (engine/trace/trace_geometry.h).
     // Storage texel usage (karras): lbvh_bottom_up may read sibling slots through imageLoad.
     const VkBufferUsageFlags nodeUsage = karras ? VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT : 0;
@@ -208,7 +228,6 @@ void LbvhBuilder::reserve(uint32_t triangleCount) {
                                                                  : LbvhBottomUpPass::maxSlotsPerBinding(ctx);
         const bool throughBinding = !tuning_.nodesByAddress && slots <= 2 * uint64_t{perBinding};
         const uint32_t splitSlots = throughBinding && slots > perBinding ? perBinding : 0;
-        const bool cpu = ctx.info().type == "CPU";
         const bool keysFromTexels = keysFit && tuning_.hierarchyKeysFromTexels.value_or(cpu);
         const bool nodesFit = tree.sizeBytes() / 16 <= ctx.info().maxTexelBufferElements;
         const bool siblingsFromTexels = nodesFit && tuning_.hierarchySiblingsFromTexels.value_or(cpu);
@@ -217,17 +236,22 @@ void LbvhBuilder::reserve(uint32_t triangleCount) {
                                                                     : 1u;
         if (throughBinding != m.bottomUp->slotsThroughBinding() || splitSlots != m.bottomUp->splitSlots() ||
             keysFromTexels != m.bottomUp->keysFromTexels() ||
-            siblingsFromTexels != m.bottomUp->siblingsFromTexels() || rows != m.bottomUp->rowsPerSubgroup())
+            siblingsFromTexels != m.bottomUp->siblingsFromTexels() || rows != m.bottomUp->rowsPerSubgroup() ||
+            visitsAsTexels != m.bottomUp->visitsAsTexels())
             m.bottomUp.emplace(ctx, options_.mortonBits, options_.maxLeafSize > 1, throughBinding,
                                writesParents(options_), m.bottomUp->boxPairs(), splitSlots, keysFromTexels,
-                               siblingsFromTexels, rows);
+                               siblingsFromTexels, rows, visitsAsTexels);
         m.nodeTexels = viewOrPlaceholder(ctx, tree, nodesFit, m.placeholderNodes,
                                          VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT, VK_FORMAT_R32G32B32A32_UINT, 16,
                                          "bvh/node-texels");
         m.sortedKeysView = viewOrPlaceholder(ctx, m.keys, keysFit, m.placeholderKeys,
                                              VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, VK_FORMAT_R32G32_UINT, 8,
                                              "bvh/keys-view");
-        m.slotSet = m.bottomUp->makeSlotSet(ctx, tree, m.sortedKeysView, m.header, m.nodeTexels);
+        m.visitTexels = viewOrPlaceholder(ctx, m.visitCounts, visitsAsTexels, m.placeholderVisits,
+                                          VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT, VK_FORMAT_R32_UINT, 4,
+                                          "bvh/visit-texels");
+        m.slotSet =
+            m.bottomUp->makeSlotSet(ctx, tree, m.sortedKeysView, m.header, m.nodeTexels, m.visitTexels);
     }
     m.capacity = static_cast<uint32_t>(n);
     m.reserved = true;
@@ -267,7 +291,8 @@ void LbvhBuilder::record(CommandRecorder& rec, const GpuSceneGeometry& geometry)
     const bool oddPasses = m.sort.resultInAlternate(options_.mortonBits);
     Buffer& codes = oddPasses ? m.keysAlt : m.keys;
     Buffer& codeIds = oddPasses && options_.mortonBits == 63 ? m.primIdsAlt : m.primIds;
-    // With a fusion bvh/morton also counts the sort's first digits, in the sort's own chunks.
+    // With a fusion bvh/morton also counts the sort's first digits, in the sort's own chunks (per lane, in
+    // the key texels' scratch, where the sort reads its keys from texels).
     const bool fused = m.fusion.buckets != 0 && n > 0;
     {
         auto scope = rec.scope("morton");
@@ -283,7 +308,7 @@ void LbvhBuilder::record(CommandRecorder& rec, const GpuSceneGeometry& geometry)
             push.histogram = RadixSort::histogram(DeviceSpan(m.sortScratch)).address;
             push.chunkRows = m.sort.chunkSizeFor(ElementCount::fromHost(n)) / m.ctx.subgroupSize();
         }
-        m.morton.record(rec, push, texels);
+        m.morton.record(rec, push, texels, m.keyTexels ? m.keyTexels->keys() : VK_NULL_HANDLE);
         rec.barrier();
     }
     // RadixSort opens its own "sort" scope, so the stage reads bvh/sort. The codes' bits above mortonBits
@@ -294,6 +319,7 @@ void LbvhBuilder::record(CommandRecorder& rec, const GpuSceneGeometry& geometry)
     if (m.keyTexels) {
         buffers.keyTexels = oddPasses ? m.keyTexels->keysAlt() : m.keyTexels->keys();
         buffers.keyAltTexels = oddPasses ? m.keyTexels->keys() : m.keyTexels->keysAlt();
+        buffers.scratchTexels = m.keyTexels->scratchTexels();
     }
     if (options_.mortonBits == 63) {
         buffers.values = DeviceSpan(codeIds);
@@ -352,7 +378,10 @@ void LbvhBuilder::recordTree(CommandRecorder& rec, VkDescriptorSet texels, uint3
         // reports the same six stages.
         {
             auto scope = rec.scope("hierarchy");
-            if (n >= 2) rec.fill(m.visitCounts, 0u, 0, uint64_t(n - 1) * 8);
+            // Only the exchanged words need zeros: the far ends beside texel visit words are written before
+            // they are read.
+            if (n >= 2)
+                rec.fill(m.visitCounts, 0u, 0, uint64_t(n - 1) * (m.bottomUp->visitsAsTexels() ? 4 : 8));
             fillNodeCount();
             m.root->record(rec,
                            gpu::BvhRootPush{m.keys.address(), m.primIds.address(), m.nodes.address(),
@@ -458,6 +487,7 @@ uint64_t LbvhBuilder::deviceBytes() const {
     for (const Buffer* b : impl_->all()) sum += b->sizeBytes();
     if (m.splitList) sum += m.splitList->deviceBytes();
     if (m.ploc) sum += m.ploc->deviceBytes();
+    if (m.keyTexels) sum += m.keyTexels->deviceBytes();
     return sum;
 }
 

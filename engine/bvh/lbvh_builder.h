@@ -70,6 +70,10 @@ struct LbvhBuilderTuning {
     // from two leaves in turn, so the climb loop runs fewer iterations with idle lanes; 0 = the device's
     // choice (2 on CPU devices, where it was measured).
     uint32_t hierarchyRowsPerSubgroup = 0;
+    // karras: the climb's visit exchange is a 32-bit imageAtomicExchange on a storage texel view of the visit
+    // words, with each child's far end stored beside them, instead of a 64-bit atomic by address; unset =
+    // the device's choice (on for CPU devices, where it was measured; docs/bvh.md, "Round 6").
+    std::optional<bool> hierarchyVisitsAsTexels;
 };
 
 // bvh/sort's digit width by default: 10 bits (3 passes) for 30-bit codes on CPU devices, where a pass costs

@@ -17,11 +17,9 @@ uint32_t divergentBarriers(const Context& ctx) {
 }
 
 std::vector<BindingDesc> slotBindings() {
-    return {{0, BindingKind::StorageBuffer},
-            {1, BindingKind::StorageBuffer},
-            {2, BindingKind::UniformTexelBuffer},
-            {3, BindingKind::UniformBuffer},
-            {4, BindingKind::StorageTexelBuffer}};
+    return {{0, BindingKind::StorageBuffer},      {1, BindingKind::StorageBuffer},
+            {2, BindingKind::UniformTexelBuffer}, {3, BindingKind::UniformBuffer},
+            {4, BindingKind::StorageTexelBuffer}, {5, BindingKind::StorageTexelBuffer}};
 }
 
 }  // namespace
@@ -29,7 +27,7 @@ std::vector<BindingDesc> slotBindings() {
 LbvhBottomUpPass::LbvhBottomUpPass(const Context& ctx, uint32_t mortonBits, bool collapse,
                                    bool slotsThroughBinding, bool parentLinks, bool boxPairs,
                                    uint32_t splitSlots, bool keysFromTexels, bool siblingsFromTexels,
-                                   uint32_t rowsPerSubgroup)
+                                   uint32_t rowsPerSubgroup, bool visitsAsTexels)
     : geometryLayout_(ctx, geometryTexelBindings(), "lbvh_bottom_up_pass/geometry-layout"),
       slotLayout_(ctx, slotBindings(), "lbvh_bottom_up_pass/slot-layout"),
       slotsThroughBinding_(slotsThroughBinding),
@@ -38,13 +36,14 @@ LbvhBottomUpPass::LbvhBottomUpPass(const Context& ctx, uint32_t mortonBits, bool
       keysFromTexels_(keysFromTexels),
       siblingsFromTexels_(siblingsFromTexels),
       rowsPerSubgroup_(rowsPerSubgroup),
+      visitsAsTexels_(visitsAsTexels),
       pipeline_(ctx, PipelineDesc{"bvh/lbvh_bottom_up",
                                   gpu::kBvhWorkgroupSize,
                                   sizeof(gpu::BvhBottomUpPush),
                                   {mortonBits, divergentBarriers(ctx), collapse ? 1u : 0u,
                                    slotsThroughBinding ? 1u : 0u, parentLinks ? 1u : 0u, boxPairs ? 1u : 0u,
                                    slotsThroughBinding ? splitSlots : 0u, keysFromTexels ? 1u : 0u,
-                                   siblingsFromTexels ? 1u : 0u, rowsPerSubgroup},
+                                   siblingsFromTexels ? 1u : 0u, rowsPerSubgroup, visitsAsTexels ? 1u : 0u},
                                   {geometryLayout_.layout(), slotLayout_.layout()}}) {}
 
 uint32_t LbvhBottomUpPass::maxSlotsPerBinding(const Context& ctx) {
@@ -52,9 +51,11 @@ uint32_t LbvhBottomUpPass::maxSlotsPerBinding(const Context& ctx) {
 }
 
 BindingSet LbvhBottomUpPass::makeSlotSet(const Context& ctx, const Buffer& nodes, const TexelBufferView& keys,
-                                         const Buffer& header, const TexelBufferView& nodeTexels) const {
+                                         const Buffer& header, const TexelBufferView& nodeTexels,
+                                         const TexelBufferView& visitTexels) const {
     BindingSet set(ctx, slotBindings(), "bvh/hierarchy/slot-set");
     set.writeStorageTexelBuffer(4, nodeTexels);
+    set.writeStorageTexelBuffer(5, visitTexels);
     set.writeTexelBuffer(2, keys);
     set.writeUniformBuffer(3, header, 0, header.sizeBytes());
     const VkDeviceSize range = ctx.info().maxStorageBufferRange;

@@ -24,14 +24,18 @@ public:
     // keysFromTexels: read the sorted keys through makeSlotSet's texel view instead of push.keys.
     // siblingsFromTexels: read the sibling's child slot in the climb through makeSlotSet's storage texel
     // view of the nodes (two imageLoad) instead of the slot binding or address.
+    // visitsAsTexels: exchange the visit words through makeSlotSet's R32UI storage texel view of them
+    // (imageAtomicExchange, the far ends beside them) instead of 64-bit atomics on push.visitWords.
     LbvhBottomUpPass(const Context& ctx, uint32_t mortonBits, bool collapse, bool slotsThroughBinding,
                      bool parentLinks, bool boxPairs, uint32_t splitSlots = 0, bool keysFromTexels = false,
-                     bool siblingsFromTexels = false, uint32_t rowsPerSubgroup = 1);
+                     bool siblingsFromTexels = false, uint32_t rowsPerSubgroup = 1,
+                     bool visitsAsTexels = false);
     bool boxPairs() const { return boxPairs_; }
     bool slotsThroughBinding() const { return slotsThroughBinding_; }
     uint32_t splitSlots() const { return splitSlots_; }
     bool keysFromTexels() const { return keysFromTexels_; }
     bool siblingsFromTexels() const { return siblingsFromTexels_; }
+    bool visitsAsTexels() const { return visitsAsTexels_; }
     uint32_t rowsPerSubgroup() const { return rowsPerSubgroup_; }
     // The most 32-byte slots one binding may hold: maxStorageBufferRange, in whole 256-byte steps so that
     // a second binding's offset is aligned on any device.
@@ -43,8 +47,11 @@ public:
     // VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT), read for rootSplit: lavapipe loads a uniform buffer at a
     // constant offset once, where a storage or buffer-reference load is a loop over the lanes.
     // Binding 4, an RGBA32UI storage texel view of `nodes` (any valid one without siblingsFromTexels).
+    // Binding 5, an R32UI storage texel view of the visit words push.visitWords points at (any valid one
+    // without visitsAsTexels).
     BindingSet makeSlotSet(const Context& ctx, const Buffer& nodes, const TexelBufferView& keys,
-                           const Buffer& header, const TexelBufferView& nodeTexels) const;
+                           const Buffer& header, const TexelBufferView& nodeTexels,
+                           const TexelBufferView& visitTexels) const;
     // Binds, pushes and dispatches one thread per leaf, or per two (rowsPerSubgroup 2), n >= 2; the caller
     // owns the buffers, the barriers and the timing scope. `geometry` is a GpuSceneGeometry::texels set
     // (engine/bvh/gpu_scene_geometry.h).
@@ -60,6 +67,7 @@ private:
     bool keysFromTexels_;
     bool siblingsFromTexels_;
     uint32_t rowsPerSubgroup_;
+    bool visitsAsTexels_;
     ComputePipeline pipeline_;
 };
 

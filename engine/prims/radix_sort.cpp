@@ -19,15 +19,24 @@ uint32_t chunksFor(uint32_t count, uint32_t chunkSize) {
     return count / chunkSize + (count % chunkSize != 0 ? 1 : 0);
 }
 
-std::vector<BindingDesc> keyTexelBindings() {
-    return {{0, BindingKind::UniformTexelBuffer}};
-}
-
 VkFormat keyTexelFormat(KeyWidth width) {
     return width == KeyWidth::Bits64 ? VK_FORMAT_R32G32_UINT : VK_FORMAT_R32_UINT;
 }
 
 }  // namespace
+
+std::vector<BindingDesc> radixKeyTexelBindings() {
+    return {{0, BindingKind::UniformTexelBuffer}, {1, BindingKind::StorageTexelBuffer}};
+}
+
+RadixKeyTexelPlaceholder::RadixKeyTexelPlaceholder(const Context& ctx, const std::string& debugName)
+    : buffer_(ctx, 16, MemoryUsage::DeviceLocal, debugName + "/placeholder",
+              VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT),
+      view_(ctx, buffer_, VK_FORMAT_R32_UINT, 4, debugName + "/placeholder-view"),
+      set_(ctx, radixKeyTexelBindings(), debugName + "/placeholder-set") {
+    set_.writeTexelBuffer(0, view_);
+    set_.writeStorageTexelBuffer(1, view_);
+}
 
 RadixSort::RadixSort(const Context& ctx, const RadixSortOptions& options)
     : scan_(ctx), shape_(prims_detail::sortShape(ctx)) {
@@ -61,12 +70,7 @@ RadixSort::RadixSort(const Context& ctx, const RadixSortOptions& options)
                                std::to_string(uint64_t{shape_.subgroups} * buckets() * 4) +
                                " bytes of shared memory per workgroup, more than the device has");
     keysFromTexels_ = options.keysFromTexels;
-    keyTexelLayout_ = BindingSet(ctx, keyTexelBindings(), "prims/radix-key-texels");
-    placeholderKeys_ = Buffer(ctx, 16, MemoryUsage::DeviceLocal, "prims/radix-placeholder-keys",
-                              VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT);
-    placeholderView_ =
-        TexelBufferView(ctx, placeholderKeys_, VK_FORMAT_R32_UINT, 4, "prims/radix-placeholder-view");
-    keyTexelLayout_.writeTexelBuffer(0, placeholderView_);
+    keyTexelPlaceholder_ = RadixKeyTexelPlaceholder(ctx, "prims/radix-key-texels");
     ctx_ = &ctx;
     dispatchArgs_ = Buffer(ctx, 16, MemoryUsage::DeviceLocal, "prims/radix-dispatch-args");
 }
@@ -87,7 +91,7 @@ const ComputePipeline& RadixSort::histogramPipeline(bool texels, uint32_t words)
                                                 sizeof(gpu::RadixPush),
                                                 {words, shape_.matchWithShuffles ? 1u : 0u, digitBits_,
                                                  0u /* id 5, unused */, texels ? 1u : 0u},
-                                                {keyTexelLayout_.layout()}});
+                                                {keyTexelPlaceholder_.layout()}});
     return p;
 }
 
@@ -99,7 +103,7 @@ const ComputePipeline& RadixSort::scatterPipeline(bool texels, uint32_t words, b
                                                 sizeof(gpu::RadixPush),
                                                 {words, shape_.matchWithShuffles ? 1u : 0u,
                                                  withValues ? 1u : 0u, digitBits_, texels ? 1u : 0u},
-                                                {keyTexelLayout_.layout()}});
+                                                {keyTexelPlaceholder_.layout()}});
     return p;
 }
 
@@ -116,10 +120,18 @@ uint32_t RadixSort::chunkSizeFor(ElementCount count) const {
         std::clamp<uint64_t>(multiple, smallest, std::max<uint64_t>(smallest, largest)));
 }
 
+uint32_t RadixSort::histogramLength(uint32_t maxCount) const {
+    return chunksFor(maxCount, shape_.chunkSize()) * buckets();
+}
+
 VkDeviceSize RadixSort::scratchBytes(uint32_t maxCount) const {
-    uint32_t histogramLength = chunksFor(maxCount, shape_.chunkSize()) * buckets();
-    return kHistogramCountBytes + prims_detail::alignUp(VkDeviceSize(histogramLength) * 4, 256) +
-           scan_.scratchBytes(histogramLength);
+    const uint32_t length = histogramLength(maxCount);
+    return kHistogramCountBytes + prims_detail::alignUp(VkDeviceSize(length) * 4, 256) +
+           scan_.scratchBytes(length);
+}
+
+uint64_t RadixSort::scratchTexels(uint32_t maxCount) const {
+    return uint64_t{histogramLength(maxCount)} * shape_.subgroupSize;
 }
 
 DeviceSpan RadixSort::histogram(DeviceSpan scratch) {
@@ -151,6 +163,10 @@ RadixSortResult RadixSort::record(CommandRecorder& rec, const RadixSortBuffers& 
         throw std::logic_error("RadixSort: key texel sets for one of keys and keysAlt only");
     if (texels && !keysFromTexels_)
         throw std::logic_error("RadixSort: key texel sets given to a sort built without keysFromTexels");
+    if (texels && buffers.scratchTexels < scratchTexels(n))
+        throw std::logic_error("RadixSort: the key texel sets hold " + std::to_string(buffers.scratchTexels) +
+                               " scratch texels, a sort of " + std::to_string(n) + " keys needs " +
+                               std::to_string(scratchTexels(n)));
     if (width == KeyWidth::Bits64 && (buffers.keys.address % 8 != 0 || buffers.keysAlt.address % 8 != 0))
         throw std::logic_error("RadixSort: 64-bit keys must start at 8-byte aligned addresses");
 
@@ -214,7 +230,7 @@ RadixSortResult RadixSort::record(CommandRecorder& rec, const RadixSortBuffers& 
         push.shift = pass * digitBits_;
         push.digitBits = std::min(digitBits_, keyBits - pass * digitBits_);
         push.chunkRows = chunk / shape_.subgroupSize;
-        VkDescriptorSet keySet = !texels   ? keyTexelLayout_.set()
+        VkDescriptorSet keySet = !texels   ? keyTexelPlaceholder_.set()
                                  : fromAlt ? buffers.keyAltTexels
                                            : buffers.keyTexels;
         if (pass > 0 || !firstHistogramRecorded) {
@@ -238,20 +254,35 @@ RadixSortResult RadixSort::record(CommandRecorder& rec, const RadixSortBuffers& 
     return result;
 }
 
-RadixKeyTexels::RadixKeyTexels(const Context& ctx, const Buffer& keys, const Buffer& keysAlt, KeyWidth width,
-                               const std::string& debugName) {
+RadixKeyTexels::RadixKeyTexels(const Context& ctx, const RadixSort& sort, const Buffer& keys,
+                               const Buffer& keysAlt, KeyWidth width, const std::string& debugName) {
     const VkDeviceSize keyBytes = 4 * static_cast<VkDeviceSize>(width);
     keysView_ = TexelBufferView(ctx, keys, keyTexelFormat(width), keyBytes, debugName + "/keys-view");
     keysAltView_ =
         TexelBufferView(ctx, keysAlt, keyTexelFormat(width), keyBytes, debugName + "/keys-alt-view");
-    keysSet_ = BindingSet(ctx, keyTexelBindings(), debugName + "/keys-set");
+    const auto capacity =
+        static_cast<uint32_t>(std::min<VkDeviceSize>(keys.sizeBytes() / keyBytes, UINT32_MAX));
+    const uint64_t texels = std::max<uint64_t>(sort.scratchTexels(capacity), 1);
+    if (texels > ctx.info().maxTexelBufferElements)
+        throw std::runtime_error("the texel sort of " + std::to_string(capacity) + " keys needs " +
+                                 std::to_string(texels) + " scratch texels, more than this device's " +
+                                 "maxTexelBufferElements (" +
+                                 std::to_string(ctx.info().maxTexelBufferElements) + ")");
+    scratchTexels_ = static_cast<uint32_t>(texels);
+    scratch_ = Buffer(ctx, VkDeviceSize{scratchTexels_} * 4, MemoryUsage::DeviceLocal,
+                      debugName + "/texel-scratch", VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT);
+    scratchView_ = TexelBufferView(ctx, scratch_, VK_FORMAT_R32_UINT, 4, debugName + "/texel-scratch-view");
+    keysSet_ = BindingSet(ctx, radixKeyTexelBindings(), debugName + "/keys-set");
     keysSet_.writeTexelBuffer(0, keysView_);
-    keysAltSet_ = BindingSet(ctx, keyTexelBindings(), debugName + "/keys-alt-set");
+    keysSet_.writeStorageTexelBuffer(1, scratchView_);
+    keysAltSet_ = BindingSet(ctx, radixKeyTexelBindings(), debugName + "/keys-alt-set");
     keysAltSet_.writeTexelBuffer(0, keysAltView_);
+    keysAltSet_.writeStorageTexelBuffer(1, scratchView_);
 }
 
-bool RadixKeyTexels::fits(const Context& ctx, uint32_t capacity) {
-    return capacity <= ctx.info().maxTexelBufferElements;
+bool RadixKeyTexels::fits(const Context& ctx, const RadixSort& sort, uint32_t capacity) {
+    const uint64_t limit = ctx.info().maxTexelBufferElements;
+    return capacity <= limit && sort.scratchTexels(capacity) <= limit;
 }
 
 }  // namespace rt

@@ -29,9 +29,12 @@ struct RadixSortBuffers {
     DeviceSpan keysAlt;  // holds the result when passCount(keyBits) is odd; contents on entry are ignored
     DeviceSpan valuesAlt;
     // Optional, both or neither, with a sort built with RadixSortOptions::keysFromTexels: sets that view keys
-    // and keysAlt as texels (RadixKeyTexels), which the passes then read the input keys through.
+    // and keysAlt as texels (RadixKeyTexels), which the passes then read the input keys through, and
+    // scratchTexels, how many texels the sets' scratch holds (RadixKeyTexels::scratchTexels(); record()
+    // refuses a sort that needs more).
     VkDescriptorSet keyTexels = VK_NULL_HANDLE;
     VkDescriptorSet keyAltTexels = VK_NULL_HANDLE;
+    uint32_t scratchTexels = 0;
 };
 
 // How the scatter ranks equal digits within a row of a subgroup (shaders/prims/radix_scatter.comp). Auto
@@ -50,32 +53,35 @@ struct RadixSortOptions {
     uint32_t digitBits = 0;
     // Also build the passes that read their input keys through texel views, used by record() for buffers
     // that carry key texel sets (RadixSortBuffers::keyTexels / keyAltTexels, made by RadixKeyTexels)
-    // instead of by address: faster on lavapipe (docs/prims.md, "Keys through texel views").
+    // instead of by address: faster on lavapipe (docs/prims.md, "Keys through texel views"). Their
+    // histogram counts per lane, and their scatter keeps its running offsets, in the sets' storage texels
+    // instead of shared memory (each lane's counters: meant for CPU devices' narrow subgroups).
     bool keysFromTexels = false;
-};
-
-// Texel views of a sort's two key arrays and the descriptor sets RadixSortBuffers takes: R32UI texels for
-// 32-bit keys, RG32UI for 64-bit ones, over the whole of each buffer. The buffers need
-// VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT and must outlive this; throws if a buffer holds more keys than
-// the device's maxTexelBufferElements (fits(): check first).
-class RadixKeyTexels {
-public:
-    RadixKeyTexels() = default;
-    RadixKeyTexels(const Context& ctx, const Buffer& keys, const Buffer& keysAlt, KeyWidth width,
-                   const std::string& debugName);
-    static bool fits(const Context& ctx, uint32_t capacity);
-    VkDescriptorSet keys() const { return keysSet_.set(); }
-    VkDescriptorSet keysAlt() const { return keysAltSet_.set(); }
-
-private:
-    TexelBufferView keysView_, keysAltView_;
-    BindingSet keysSet_, keysAltSet_;
 };
 
 struct RadixSortResult {
     DeviceSpan keys;
     DeviceSpan values;
     bool inAlternate = false;  // the result is in keysAlt / valuesAlt
+};
+
+// The layout of a RadixKeyTexels set: binding 0 the keys as uniform texels, binding 1 the scratch as R32UI
+// storage texels (bvh/morton's fused histogram counts in the same scratch, shaders/bvh/morton_codes.comp).
+std::vector<BindingDesc> radixKeyTexelBindings();
+
+// A set of that layout over a one-texel buffer (both bindings), and its layout: what pipelines declaring
+// the set bind when they read nothing through it (the address passes, bvh/morton without lane counters).
+class RadixKeyTexelPlaceholder {
+public:
+    RadixKeyTexelPlaceholder() = default;
+    RadixKeyTexelPlaceholder(const Context& ctx, const std::string& debugName);
+    VkDescriptorSetLayout layout() const { return set_.layout(); }
+    VkDescriptorSet set() const { return set_.set(); }
+
+private:
+    Buffer buffer_;
+    TexelBufferView view_;
+    BindingSet set_;
 };
 
 class RadixSort {
@@ -92,6 +98,9 @@ public:
 
     // Scratch for up to maxCount pairs: the digit histograms (about maxCount / 8 uint32) and their scan.
     VkDeviceSize scratchBytes(uint32_t maxCount) const;
+    // Storage texels the texel passes need for up to maxCount pairs: per chunk, one counter per digit and
+    // lane (the histogram), reused for one running offset per digit (the scatter).
+    uint64_t scratchTexels(uint32_t maxCount) const;
     // Keys per chunk (one subgroup's share of a pass) for a sort of count keys: the histogram holds
     // 2^digitBits counters per chunk. chunkSize() is the smallest, used for device counts and small sorts;
     // on CPU devices a large sort takes larger chunks, about 8 per host thread (chunkKeys fixes the size).
@@ -117,16 +126,14 @@ public:
     uint32_t subgroupsPerWorkgroup() const { return shape_.subgroups; }
 
 private:
+    uint32_t histogramLength(uint32_t maxCount) const;
     PrefixScan scan_;
     prims_detail::SortShape shape_;
     uint32_t digitBits_ = 8;  // gpu::kRadixBits
     uint32_t buckets() const { return 1u << digitBits_; }
     bool keysFromTexels_ = false;
-    // The layout of the key-texel set (set 0 of the histogram and scatter pipelines), and a set viewing a
-    // one-texel buffer, bound when the keys come by address so that set 0 is always valid.
-    BindingSet keyTexelLayout_;
-    Buffer placeholderKeys_;
-    TexelBufferView placeholderView_;
+    // Set 0 of the histogram and scatter pipelines when the keys come by address, so that it is always valid.
+    RadixKeyTexelPlaceholder keyTexelPlaceholder_;
     // Pipelines are compiled on first use (a sort uses 2-3 of its 13; on lavapipe each takes a while).
     const ComputePipeline& setupPipeline() const;
     const ComputePipeline& histogramPipeline(bool texels, uint32_t words) const;
@@ -140,6 +147,34 @@ private:
     // A count on the GPU: the histogram and scatter dispatch for it (prims/radix_setup), shared by the
     // sorts recorded one after another (each one's barriers order its reads before the next one's write).
     Buffer dispatchArgs_;
+};
+
+// What a texel-path sort (RadixSortOptions::keysFromTexels) binds as set 0: texel views of its two key
+// arrays (R32UI texels for 32-bit keys, RG32UI for 64-bit ones, over the whole of each buffer) and an R32UI
+// storage texel buffer of its own for the passes' counters and running offsets, in the two descriptor sets
+// RadixSortBuffers takes. The key buffers need VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT and must outlive
+// this; the scratch is sized for `sort` and as many keys as `keys` holds. Throws if a buffer holds more
+// keys, or the scratch would need more texels, than the device's maxTexelBufferElements (fits(): check
+// first).
+class RadixKeyTexels {
+public:
+    RadixKeyTexels() = default;
+    RadixKeyTexels(const Context& ctx, const RadixSort& sort, const Buffer& keys, const Buffer& keysAlt,
+                   KeyWidth width, const std::string& debugName);
+    static bool fits(const Context& ctx, const RadixSort& sort, uint32_t capacity);
+    VkDescriptorSet keys() const { return keysSet_.set(); }
+    VkDescriptorSet keysAlt() const { return keysAltSet_.set(); }
+    uint32_t scratchTexels() const { return scratchTexels_; }
+    uint64_t deviceBytes() const {
+        return scratch_.sizeBytes();
+    }  // the scratch; the key buffers are the caller's
+
+private:
+    TexelBufferView keysView_, keysAltView_;
+    Buffer scratch_;
+    TexelBufferView scratchView_;
+    BindingSet keysSet_, keysAltSet_;
+    uint32_t scratchTexels_ = 0;
 };
 
 }  // namespace rt

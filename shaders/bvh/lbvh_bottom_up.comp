@@ -12,13 +12,15 @@
 // its sibling's far end, delta and height in the same atomic, reads the sibling's slot for its box, so it
 // knows the parent's box and range, and goes on. No thread waits for another (work-groups make no
 // forward-progress promise). The root's height, the traversal stack bound, comes for free.
-// One 64-bit exchange instead of a separate bound store, a 32-bit exchange and a bound load: on llvmpipe
-// each is a loop over the lanes, and the bound array's lines were cold (spheres-1M bvh/hierarchy,
-// docs/bvh.md).
+// By address, one 64-bit exchange instead of a separate bound store, a 32-bit exchange and a bound load: on
+// llvmpipe each is a loop over the lanes, and the bound array's lines were cold (spheres-1M bvh/hierarchy,
+// docs/bvh.md). Through a storage texel view (kVisitsAsTexels, CPU devices) the split form wins: an image
+// atomic is a cheaper lane loop, and the far end's imageLoad is a gather.
 // Loads and stores go through 64-bit words where two 32-bit fields sit side by side: llvmpipe executes
 // every component of a global access as its own loop over the lanes, so this halves those loops.
 // Contract: reads keys[n] (sorted), the geometry texels, for 63-bit codes primIds, header.rootSplit
-// (lbvh_root.comp); visitWords[n - 1] zeroed by the caller (scratch); writes every child slot of
+// (lbvh_root.comp); visitWords[n - 1] zeroed by the caller (scratch; 32-bit words [0, n - 1) and room
+// for 3 (n - 1) with kVisitsAsTexels); writes every child slot of
 // nodes[n - 1], for 30-bit codes primIds[n] (from the keys), with spec constant 6 parents[1 .. n - 2]
 // (bvh_node.h ids; the root's is lbvh_root's), header.treeHeight, and with spec constant 4 keep[n - 1]
 // and ranges[n - 1] for bvh/collapse. Runs only for n >= 2. Set 1 bindings 0 and 1 are the node array
@@ -88,6 +90,15 @@ layout(constant_id = 10) const bool kSiblingsFromTexels = false;
 // Rows of leaves per subgroup, 1 or 2 (LbvhBottomUpPass): with 2 each lane climbs from two leaves in turn.
 layout(constant_id = 11) const uint kRowsPerSubgroup = 1;
 layout(set = 1, binding = 4, rgba32ui) coherent readonly uniform uimageBuffer nodeSlotTexels;
+// Specialization constant 12: the visit exchange through an R32UI storage texel view of the visit words
+// (binding 5) instead of the 64-bit atomic by address. Words [0, n - 1) are the nodes' exchanged words,
+// (delta at the far end + 1) | (height + 1) << 8, zeroed by the caller; words n - 1 + 2 node + side hold
+// the far end of child `side` (0 left, 1 right), stored before the exchange that publishes it. On
+// lavapipe an atomic with a result is a loop over the lanes either way, but the image atomic's loop
+// costs less than the buffer reference's: with the far end's extra store and imageLoad (a gather),
+// spheres-1M bvh/hierarchy x0.84-0.85 (docs/bvh.md, "Round 6").
+layout(constant_id = 12) const bool kVisitsAsTexels = false;
+layout(set = 1, binding = 5, r32ui) coherent uniform uimageBuffer visitTexels;
 
 uint64_t loadSortedKey(uint i) {
     if (!kKeysFromTexels) return mortonLoadKey(pc.keys, i);
@@ -326,9 +337,23 @@ bool climbStep(inout Climber c, uint rootSplit, Words64 slots, Words32 parents, 
     // and heights below kMaxSteps + 2, so each fits its byte.
     uint farDelta = uint((left ? c.deltaLeft : c.deltaRight) + 1);  // + 1: -1 past either end
     uint64_t mine = packUint2x32(uvec2(left ? c.l : c.r, farDelta | ((c.height + 1u) << 8)));
-    if (kDivergentBarriers) memoryBarrierBuffer();  // release the slot just written
-    uvec2 theirs = unpackUint2x32(atomicExchange(visits.v[node], mine));
-    if (theirs.y == 0u) return false;  // the other child finishes this node
+    uvec2 theirs;
+    if (kVisitsAsTexels) {
+        uint farEnds = pc.primCount - 1u + 2u * node;
+        imageStore(visitTexels, int(farEnds + (left ? 0u : 1u)), uvec4(left ? c.l : c.r));
+        if (kDivergentBarriers) {  // release the slot and the far end just written
+            memoryBarrierBuffer();
+            memoryBarrierImage();
+        }
+        theirs.y = imageAtomicExchange(visitTexels, int(node), unpackUint2x32(mine).y);
+        if (theirs.y == 0u) return false;  // the other child finishes this node
+        if (kDivergentBarriers) memoryBarrierImage();  // acquire the sibling's far end
+        theirs.x = imageLoad(visitTexels, int(farEnds + (left ? 1u : 0u))).x;
+    } else {
+        if (kDivergentBarriers) memoryBarrierBuffer();  // release the slot just written
+        theirs = unpackUint2x32(atomicExchange(visits.v[node], mine));
+        if (theirs.y == 0u) return false;  // the other child finishes this node
+    }
     if (kDivergentBarriers) memoryBarrierBuffer();  // acquire the sibling's
     uvec2 far = uvec2(theirs.x, theirs.y & 0xFFu);
     uint sibling = theirs.y >> 8;  // its height + 1

@@ -28,6 +28,14 @@ layout(push_constant, scalar) uniform Push { BvhMortonPush pc; };
 layout(constant_id = 4) const uint kFusedBuckets = 0;
 layout(constant_id = 5) const uint kFusedSubgroups = 1;
 shared uint sDigitCounts[kFusedBuckets * kFusedSubgroups + 1u];  // + 1: never empty
+// Specialization constant 6 (MortonHistogramFusion::perLaneCounters): each lane counts in its own counters
+// in set 1 binding 1 (the sort's RadixKeyTexels scratch, lib/radix_lane_counts.glsl), as prims/radix_histogram
+// does with texel keys, instead of with shared atomics.
+layout(constant_id = 6) const bool kFusedPerLane = false;
+layout(set = 1, binding = 1, r32ui) uniform coherent uimageBuffer laneCounts;
+#define RT_LANE_COUNT_IMAGE laneCounts
+#define RT_LANE_COUNT_BUCKETS kFusedBuckets
+#include "lib/radix_lane_counts.glsl"
 
 // Triangle i's key (and for 63-bit codes its id), written; returns its code.
 uint64_t writeKey(uint i, vec3 sceneLo, vec3 sceneHi, out bool guard) {
@@ -73,11 +81,20 @@ void main() {
     uint chunk = linearGroupIndex() * kFusedSubgroups + gl_SubgroupID;
     if (chunk >= chunkCount) return;  // uniform per subgroup
     uint lane = gl_SubgroupInvocationID;
+    uint last = min(pc.primCount, (chunk + 1u) * chunkSize);
+    if (kFusedPerLane) {
+        int mine = laneCountsStart(chunk);
+        for (uint i = chunk * chunkSize + lane; i < last; i += kSubgroupSize) {
+            uint64_t code = writeKey(i, sceneLo, sceneHi, guard);
+            if (!guard) laneCountsAdd(mine, uint(code) & (kFusedBuckets - 1u));
+        }
+        laneCountsWriteHistogram(chunk, chunkCount, pc.histogram);
+        return;
+    }
     uint counts = gl_SubgroupID * kFusedBuckets;
     [[unroll]] for (uint r = 0u; r < kFusedBuckets / kSubgroupSize; ++r)
         sDigitCounts[counts + r * kSubgroupSize + lane] = 0u;
     subgroupBarrier();
-    uint last = min(pc.primCount, (chunk + 1u) * chunkSize);
     for (uint i = chunk * chunkSize + lane; i < last; i += kSubgroupSize) {
         uint64_t code = writeKey(i, sceneLo, sceneHi, guard);
         if (!guard) atomicAdd(sDigitCounts[counts + (uint(code) & (kFusedBuckets - 1u))], 1u);

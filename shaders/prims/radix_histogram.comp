@@ -3,8 +3,10 @@
 // Radix Sorting", 2011, sec. 4; no work-group ever waits for another, as lavapipe requires).
 // The unit of work is a chunk: pc.chunkRows rows of kSubgroupSize consecutive keys owned by one subgroup,
 // so a subgroup never synchronizes with the others in its workgroup (kSubgroups independent chunks share
-// a dispatch). Each subgroup counts its chunk's digits with shared-memory atomics in its own 256 counters.
-// Contract: reads keysIn[0 .. n); writes histogram[d * chunkCount + c] for every digit d and chunk c.
+// a dispatch). Each subgroup counts its chunk's digits with shared-memory atomics in its own 256 counters,
+// or, with the keys from texels (CPU devices), each lane in its own counters in set 0 binding 1.
+// Contract: reads keysIn[0 .. n); writes histogram[d * chunkCount + c] for every digit d and chunk c (and,
+// from texels, the lane counters of its chunks).
 #extension GL_GOOGLE_include_directive : require
 #include "shared/prims.h"
 #include "lib/common.glsl"
@@ -21,6 +23,20 @@ layout(push_constant, scalar) uniform Push { RadixPush pc; };
 
 const uint kSubgroups = kWorkgroupSize / kSubgroupSize;
 shared uint sCounts[kSubgroups * kBuckets];
+// With the keys from texels (CPU devices), each lane counts in its own counters (lib/radix_lane_counts.glsl):
+// spheres-1M bvh/sort/histogram x0.52 against the shared atomics.
+layout(set = 0, binding = 1, r32ui) uniform coherent uimageBuffer radixLaneCounts;
+#define RT_LANE_COUNT_IMAGE radixLaneCounts
+#define RT_LANE_COUNT_BUCKETS kBuckets
+#include "lib/radix_lane_counts.glsl"
+
+void countPerLane(uint chunk, uint chunkCount, uint chunkSize, uint n) {
+    int mine = laneCountsStart(chunk);
+    uint last = min(n, (chunk + 1u) * chunkSize);
+    for (uint idx = chunk * chunkSize + gl_SubgroupInvocationID; idx < last; idx += kSubgroupSize)
+        laneCountsAdd(mine, keyDigit(loadInputKey(idx)));
+    laneCountsWriteHistogram(chunk, chunkCount, pc.histogram);
+}
 
 void main() {
     uint chunkSize = pc.chunkRows * kSubgroupSize;
@@ -28,6 +44,10 @@ void main() {
     uint chunkCount = divCeil(n, chunkSize);
     uint chunk = linearGroupIndex() * kSubgroups + gl_SubgroupID;
     if (chunk >= chunkCount) return;  // uniform per subgroup
+    if (kKeysFromTexels) {
+        countPerLane(chunk, chunkCount, chunkSize, n);
+        return;
+    }
     uint lane = gl_SubgroupInvocationID;
     uint counts = gl_SubgroupID * kBuckets;
     [[unroll]] for (uint r = 0u; r < kBuckets / kSubgroupSize; ++r) sCounts[counts + r * kSubgroupSize + lane] = 0u;

@@ -16,7 +16,7 @@
 //  - shuffles: kSubgroupSize - 1 rotations compare every lane with every other; on lavapipe a shuffle is
 //    one vector permute while a ballot is a loop over the lanes, so this is ~4x cheaper at 8 lanes.
 // Contract: reads keysIn/valuesIn[0 .. n) and the scanned histogram; writes keysOut/valuesOut[0 .. n)
-// (values only with kHasValues).
+// (values only with kHasValues) and, from texels, the running offsets of its chunks.
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_ballot : require
 #extension GL_KHR_shader_subgroup_shuffle : require
@@ -39,6 +39,25 @@ layout(push_constant, scalar) uniform Push { RadixPush pc; };
 const uint kSubgroups = kWorkgroupSize / kSubgroupSize;
 // sOffsets[s * kBuckets + d]: where subgroup s writes its next key with digit d.
 shared uint sOffsets[kSubgroups * kBuckets];
+// With the keys from texels (kKeysFromTexels), the running offsets live in set 0 binding 1 instead,
+// chunk c's at [c * kBuckets, (c + 1) * kBuckets) (RadixKeyTexels): on lavapipe a shared load is a loop over
+// the 8 lanes whose passes stall on each other (lib/prims_radix.glsl), an imageLoad a gather. The offsets
+// are a private copy in chunk order: in place in the digit-major histogram, each digit's offset in its own
+// cache line, the scatter ran 1.4x slower. spheres-1M bvh/sort/scatter x0.65 (docs/prims.md).
+layout(set = 0, binding = 1, r32ui) uniform coherent uimageBuffer radixRunningOffsets;
+
+uint runningOffset(uint base, uint digit) {
+    if (kKeysFromTexels) return imageLoad(radixRunningOffsets, int(base + digit)).x;
+    return sOffsets[base + digit];
+}
+
+void setRunningOffset(uint base, uint digit, uint offset) {
+    if (kKeysFromTexels) {
+        imageStore(radixRunningOffsets, int(base + digit), uvec4(offset));
+    } else {
+        sOffsets[base + digit] = offset;
+    }
+}
 
 // For this lane's digit among the valid lanes: how many lower lanes share it, and how many lanes in all.
 void matchDigit(uint digit, bool valid, out uint rank, out uint count) {
@@ -73,12 +92,14 @@ void main() {
     uint chunk = linearGroupIndex() * kSubgroups + gl_SubgroupID;
     if (chunk >= chunkCount) return;  // uniform per subgroup
     uint lane = gl_SubgroupInvocationID;
-    uint offsets = gl_SubgroupID * kBuckets;
+    uint offsets = kKeysFromTexels ? chunk * kBuckets : gl_SubgroupID * kBuckets;
     UintArray histogram = UintArray(pc.histogram);
     [[unroll]] for (uint r = 0u; r < kBuckets / kSubgroupSize; ++r) {
         uint d = r * kSubgroupSize + lane;
-        sOffsets[offsets + d] = histogram.v[d * chunkCount + chunk];
+        setRunningOffset(offsets, d, histogram.v[d * chunkCount + chunk]);
     }
+    // subgroupBarrier() orders image memory too. An explicit memoryBarrierImage() in the row loop made the
+    // scatter 1.7x slower on lavapipe, which lowers it to a work-group control barrier.
     subgroupBarrier();
 
     uint rowStart = chunk * chunkSize;
@@ -96,7 +117,7 @@ void main() {
         uint rank;
         uint count;
         matchDigit(digit, valid, rank, count);
-        uint pos = sOffsets[offsets + digit] + rank;
+        uint pos = runningOffset(offsets, digit) + rank;
         // Every lane has read its digit's offset before any lane advances it, and the advance is visible to
         // the next row.
         subgroupBarrier();
@@ -104,7 +125,7 @@ void main() {
         // otherwise rewrites extractelement(f(v), lane) as f(extractelement(v, lane)) through every
         // single-use vector op, so the counting (seven compares and adds) ran lane by lane inside the
         // store's lane loop: spheres-1M bvh/sort/scatter x0.82-0.86 with the test (docs/prims.md).
-        if (valid && count != 0u) sOffsets[offsets + digit] = pos - rank + count;
+        if (valid && count != 0u) setRunningOffset(offsets, digit, pos - rank + count);
         subgroupBarrier();
         if (valid) {
             storeKey(pc.keysOut, pos, key);

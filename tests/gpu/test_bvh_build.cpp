@@ -323,6 +323,7 @@ TEST_F(BvhBuildTest, CpuDevicePathsGiveTheSameTree) {
                 tuning.sortKeysFromTexels = fused == 1;
                 tuning.hierarchyKeysFromTexels = fused == 1;
                 tuning.hierarchySiblingsFromTexels = fused == 1;
+                tuning.hierarchyVisitsAsTexels = fused == 1;
                 tuning.hierarchyRowsPerSubgroup = fused == 1 ? 2 : 1;
                 LbvhBuilder builder(ctx(), BuildOptions{BuilderKind::Karras, bits}, tuning);
                 GpuProfiler profiler(ctx());
