@@ -1,5 +1,6 @@
 #include "app/render_job.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 
@@ -44,15 +45,22 @@ RgbaImage renderTestPattern(const Context& ctx, const TestPatternPass& pass, Gpu
     return out;
 }
 
+// The warm-up's wall clock without the pipelines it created on the way (passes compile some pipelines at
+// first use): those are in setup/pipelines, so the two host stages do not count them twice.
+double firstUseMs(const Context& ctx, std::chrono::steady_clock::time_point start, double pipelinesBefore) {
+    return std::max(0.0, msSince(start) - (ctx.pipelineCreateMs() - pipelinesBefore));
+}
+
 RenderResult runTestPattern(const Context& ctx, const CliOptions& options) {
     RenderResult result;
     TestPatternPass pass(ctx);
-    result.times.add("setup/pipelines", ctx.pipelineCreateMs(), "host");
     if (!options.noWarmup) {
+        const double pipelinesBefore = ctx.pipelineCreateMs();
         auto start = std::chrono::steady_clock::now();
         renderTestPattern(ctx, pass, nullptr, nullptr, 8, 8, 1, options.seed);
-        result.times.add("setup/first-use", msSince(start), "host");
+        result.times.add("setup/first-use", firstUseMs(ctx, start, pipelinesBefore), "host");
     }
+    result.times.add("setup/pipelines", ctx.pipelineCreateMs(), "host");
     GpuProfiler profiler(ctx);
     result.image = renderTestPattern(ctx, pass, &profiler, &result.times, options.width, options.height,
                                      options.samplesPerPixel, options.seed);
@@ -124,9 +132,10 @@ RenderResult runRenderJob(const Context& ctx, const CliOptions& options) {
     PreviewSettings settings{options.width, options.height, options.samplesPerPixel, options.seed};
     if (!options.noWarmup) {
         // lavapipe compiles each shader at its first dispatch; a tiny run keeps that out of the stage times.
+        const double pipelinesBefore = ctx.pipelineCreateMs();
         auto start = std::chrono::steady_clock::now();
         renderer.render(scene, PreviewSettings{8, 8, 1, options.seed}, nullptr, nullptr);
-        result.times.add("setup/first-use", msSince(start), "host");
+        result.times.add("setup/first-use", firstUseMs(ctx, start, pipelinesBefore), "host");
     }
     result.times.add("setup/pipelines", ctx.pipelineCreateMs(), "host");
     GpuProfiler profiler(ctx);
