@@ -65,8 +65,9 @@ struct LbvhBuilder::Impl {
             ploc.emplace(c, o.mortonBits);
         } else {
             root.emplace(c, o.mortonBits);
-            bottomUp.emplace(c, o.mortonBits, /* collapse = */ o.maxLeafSize > 1,
-                             /* slotsThroughBinding = */ true, writesParents(o), /* boxPairs = */ false);
+            bottomUp.emplace(c, LbvhBottomUpConfig{.mortonBits = o.mortonBits,
+                                                   .collapse = o.maxLeafSize > 1,
+                                                   .parentLinks = writesParents(o)});
         }
         if (o.maxLeafSize > 1) {
             scan.emplace(c);
@@ -234,13 +235,14 @@ void LbvhBuilder::reserve(uint32_t triangleCount) {
         const uint32_t rows = tuning_.hierarchyRowsPerSubgroup != 0 ? tuning_.hierarchyRowsPerSubgroup
                               : cpu                                 ? 2u
                                                                     : 1u;
-        if (throughBinding != m.bottomUp->slotsThroughBinding() || splitSlots != m.bottomUp->splitSlots() ||
-            keysFromTexels != m.bottomUp->keysFromTexels() ||
-            siblingsFromTexels != m.bottomUp->siblingsFromTexels() || rows != m.bottomUp->rowsPerSubgroup() ||
-            visitsAsTexels != m.bottomUp->visitsAsTexels())
-            m.bottomUp.emplace(ctx, options_.mortonBits, options_.maxLeafSize > 1, throughBinding,
-                               writesParents(options_), m.bottomUp->boxPairs(), splitSlots, keysFromTexels,
-                               siblingsFromTexels, rows, visitsAsTexels);
+        LbvhBottomUpConfig config = m.bottomUp->config();
+        config.slotsThroughBinding = throughBinding;
+        config.splitSlots = splitSlots;
+        config.keysFromTexels = keysFromTexels;
+        config.siblingsFromTexels = siblingsFromTexels;
+        config.rowsPerSubgroup = rows;
+        config.visitsAsTexels = visitsAsTexels;
+        if (config != m.bottomUp->config()) m.bottomUp.emplace(ctx, config);
         m.nodeTexels = viewOrPlaceholder(ctx, tree, nodesFit, m.placeholderNodes,
                                          VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT, VK_FORMAT_R32G32B32A32_UINT, 16,
                                          "bvh/node-texels");
@@ -262,11 +264,11 @@ void LbvhBuilder::matchGeometry(const GpuSceneGeometry& geometry) {
     // Box-pair geometry gets the pipelines that skip its triangle texels (made on first use).
     if (m.morton.boxPairs() != geometry.boxPairs)
         m.morton = MortonCodesPass(m.ctx, options_.mortonBits, geometry.boxPairs, m.fusion);
-    if (m.bottomUp && m.bottomUp->boxPairs() != geometry.boxPairs)
-        m.bottomUp.emplace(m.ctx, options_.mortonBits, options_.maxLeafSize > 1,
-                           m.bottomUp->slotsThroughBinding(), writesParents(options_), geometry.boxPairs,
-                           m.bottomUp->splitSlots(), m.bottomUp->keysFromTexels(),
-                           m.bottomUp->siblingsFromTexels(), m.bottomUp->rowsPerSubgroup());
+    if (m.bottomUp && m.bottomUp->config().boxPairs != geometry.boxPairs) {
+        LbvhBottomUpConfig config = m.bottomUp->config();
+        config.boxPairs = geometry.boxPairs;
+        m.bottomUp.emplace(m.ctx, config);
+    }
 }
 
 void LbvhBuilder::record(CommandRecorder& rec, const GpuSceneGeometry& geometry) {
@@ -381,7 +383,8 @@ void LbvhBuilder::recordTree(CommandRecorder& rec, VkDescriptorSet texels, uint3
             // Only the exchanged words need zeros: the far ends beside texel visit words are written before
             // they are read.
             if (n >= 2)
-                rec.fill(m.visitCounts, 0u, 0, uint64_t(n - 1) * (m.bottomUp->visitsAsTexels() ? 4 : 8));
+                rec.fill(m.visitCounts, 0u, 0,
+                         uint64_t(n - 1) * (m.bottomUp->config().visitsAsTexels ? 4 : 8));
             fillNodeCount();
             m.root->record(rec,
                            gpu::BvhRootPush{m.keys.address(), m.primIds.address(), m.nodes.address(),

@@ -24,27 +24,22 @@ std::vector<BindingDesc> slotBindings() {
 
 }  // namespace
 
-LbvhBottomUpPass::LbvhBottomUpPass(const Context& ctx, uint32_t mortonBits, bool collapse,
-                                   bool slotsThroughBinding, bool parentLinks, bool boxPairs,
-                                   uint32_t splitSlots, bool keysFromTexels, bool siblingsFromTexels,
-                                   uint32_t rowsPerSubgroup, bool visitsAsTexels)
+LbvhBottomUpPass::LbvhBottomUpPass(const Context& ctx, const LbvhBottomUpConfig& config)
     : geometryLayout_(ctx, geometryTexelBindings(), "lbvh_bottom_up_pass/geometry-layout"),
       slotLayout_(ctx, slotBindings(), "lbvh_bottom_up_pass/slot-layout"),
-      slotsThroughBinding_(slotsThroughBinding),
-      boxPairs_(boxPairs),
-      splitSlots_(slotsThroughBinding ? splitSlots : 0),
-      keysFromTexels_(keysFromTexels),
-      siblingsFromTexels_(siblingsFromTexels),
-      rowsPerSubgroup_(rowsPerSubgroup),
-      visitsAsTexels_(visitsAsTexels),
-      pipeline_(ctx, PipelineDesc{"bvh/lbvh_bottom_up",
-                                  gpu::kBvhWorkgroupSize,
-                                  sizeof(gpu::BvhBottomUpPush),
-                                  {mortonBits, divergentBarriers(ctx), collapse ? 1u : 0u,
-                                   slotsThroughBinding ? 1u : 0u, parentLinks ? 1u : 0u, boxPairs ? 1u : 0u,
-                                   slotsThroughBinding ? splitSlots : 0u, keysFromTexels ? 1u : 0u,
-                                   siblingsFromTexels ? 1u : 0u, rowsPerSubgroup, visitsAsTexels ? 1u : 0u},
-                                  {geometryLayout_.layout(), slotLayout_.layout()}}) {}
+      config_(config) {
+    if (!config_.slotsThroughBinding) config_.splitSlots = 0;
+    const LbvhBottomUpConfig& c = config_;
+    pipeline_ = ComputePipeline(
+        ctx, PipelineDesc{
+                 "bvh/lbvh_bottom_up",
+                 gpu::kBvhWorkgroupSize,
+                 sizeof(gpu::BvhBottomUpPush),
+                 {c.mortonBits, divergentBarriers(ctx), c.collapse ? 1u : 0u, c.slotsThroughBinding ? 1u : 0u,
+                  c.parentLinks ? 1u : 0u, c.boxPairs ? 1u : 0u, c.splitSlots, c.keysFromTexels ? 1u : 0u,
+                  c.siblingsFromTexels ? 1u : 0u, c.rowsPerSubgroup, c.visitsAsTexels ? 1u : 0u},
+                 {geometryLayout_.layout(), slotLayout_.layout()}});
+}
 
 uint32_t LbvhBottomUpPass::maxSlotsPerBinding(const Context& ctx) {
     return static_cast<uint32_t>(std::min<uint64_t>(ctx.info().maxStorageBufferRange / 256 * 8, 1u << 30));
@@ -59,13 +54,13 @@ BindingSet LbvhBottomUpPass::makeSlotSet(const Context& ctx, const Buffer& nodes
     set.writeTexelBuffer(2, keys);
     set.writeUniformBuffer(3, header, 0, header.sizeBytes());
     const VkDeviceSize range = ctx.info().maxStorageBufferRange;
-    if (splitSlots_ == 0) {
+    if (config_.splitSlots == 0) {
         VkDeviceSize bytes = std::min<VkDeviceSize>(nodes.sizeBytes(), range);
         set.writeStorageBuffer(0, nodes, 0, bytes);
         set.writeStorageBuffer(1, nodes, 0, bytes);
         return set;
     }
-    const VkDeviceSize split = VkDeviceSize(splitSlots_) * 32;
+    const VkDeviceSize split = VkDeviceSize(config_.splitSlots) * 32;
     if (split >= nodes.sizeBytes() || nodes.sizeBytes() - split > range)
         throw std::logic_error("LbvhBottomUpPass: the node array does not fit the split bindings");
     set.writeStorageBuffer(0, nodes, 0, split);
@@ -81,7 +76,7 @@ void LbvhBottomUpPass::record(CommandRecorder& rec, const gpu::BvhBottomUpPush& 
     rec.push(push);
     // One row of subgroup-size leaves per subgroup, or two.
     const uint64_t subgroup = rec.context().subgroupSize();
-    const uint64_t rowLeaves = subgroup * rowsPerSubgroup_;
+    const uint64_t rowLeaves = subgroup * config_.rowsPerSubgroup;
     rec.dispatchThreads(static_cast<uint32_t>((push.primCount + rowLeaves - 1) / rowLeaves * subgroup));
 }
 

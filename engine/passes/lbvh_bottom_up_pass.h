@@ -12,31 +12,38 @@ namespace rt {
 class CommandRecorder;
 class Context;
 
+// What a LbvhBottomUpPass is built for; each field is a specialization constant of the shader.
+struct LbvhBottomUpConfig {
+    uint32_t mortonBits = 30;
+    // Also write keep[] and ranges[] for bvh/collapse (--max-leaf-size > 1).
+    bool collapse = false;
+    // Write and read the child slots through a storage-buffer binding of the whole node array (one 32-byte
+    // access per slot; see the shader) instead of its device address.
+    bool slotsThroughBinding = true;
+    // Write parents[] (BuildOptions::parentLinks; collapse needs them too).
+    bool parentLinks = false;
+    // The geometry is GpuSceneGeometry::fromBoxes's (read without the triangle texels).
+    bool boxPairs = false;
+    // With slotsThroughBinding, 0 for one binding of the whole array, else binding 0 holds slots
+    // [0, splitSlots) and binding 1 the rest (node arrays above one binding's range).
+    uint32_t splitSlots = 0;
+    // Read the sorted keys through makeSlotSet's texel view instead of push.keys.
+    bool keysFromTexels = false;
+    // Read the sibling's child slot in the climb through makeSlotSet's storage texel view of the nodes (two
+    // imageLoad) instead of the slot binding or address.
+    bool siblingsFromTexels = false;
+    // Rows of leaves per subgroup, 1 or 2.
+    uint32_t rowsPerSubgroup = 1;
+    // Exchange the visit words through makeSlotSet's R32UI storage texel view of them (imageAtomicExchange,
+    // the far ends beside them) instead of 64-bit atomics on push.visitWords.
+    bool visitsAsTexels = false;
+    bool operator==(const LbvhBottomUpConfig&) const = default;
+};
+
 class LbvhBottomUpPass {
 public:
-    // collapse: also write keep[] and ranges[] for bvh/collapse (--max-leaf-size > 1).
-    // slotsThroughBinding: write and read the child slots through a storage-buffer binding of the whole
-    // node array (one 32-byte access per slot; see the shader) instead of its device address.
-    // parentLinks: write parents[] (BuildOptions::parentLinks; collapse needs them too).
-    // boxPairs: the geometry is GpuSceneGeometry::fromBoxes's (read without the triangle texels).
-    // splitSlots: with slotsThroughBinding, 0 for one binding of the whole array, else binding 0 holds
-    // slots [0, splitSlots) and binding 1 the rest (node arrays above one binding's range).
-    // keysFromTexels: read the sorted keys through makeSlotSet's texel view instead of push.keys.
-    // siblingsFromTexels: read the sibling's child slot in the climb through makeSlotSet's storage texel
-    // view of the nodes (two imageLoad) instead of the slot binding or address.
-    // visitsAsTexels: exchange the visit words through makeSlotSet's R32UI storage texel view of them
-    // (imageAtomicExchange, the far ends beside them) instead of 64-bit atomics on push.visitWords.
-    LbvhBottomUpPass(const Context& ctx, uint32_t mortonBits, bool collapse, bool slotsThroughBinding,
-                     bool parentLinks, bool boxPairs, uint32_t splitSlots = 0, bool keysFromTexels = false,
-                     bool siblingsFromTexels = false, uint32_t rowsPerSubgroup = 1,
-                     bool visitsAsTexels = false);
-    bool boxPairs() const { return boxPairs_; }
-    bool slotsThroughBinding() const { return slotsThroughBinding_; }
-    uint32_t splitSlots() const { return splitSlots_; }
-    bool keysFromTexels() const { return keysFromTexels_; }
-    bool siblingsFromTexels() const { return siblingsFromTexels_; }
-    bool visitsAsTexels() const { return visitsAsTexels_; }
-    uint32_t rowsPerSubgroup() const { return rowsPerSubgroup_; }
+    LbvhBottomUpPass(const Context& ctx, const LbvhBottomUpConfig& config);
+    const LbvhBottomUpConfig& config() const { return config_; }
     // The most 32-byte slots one binding may hold: maxStorageBufferRange, in whole 256-byte steps so that
     // a second binding's offset is aligned on any device.
     static uint32_t maxSlotsPerBinding(const Context& ctx);
@@ -61,13 +68,7 @@ public:
 private:
     BindingSet geometryLayout_;  // only its layout: any GpuSceneGeometry::texels set matches it
     BindingSet slotLayout_;      // likewise, for makeSlotSet's sets
-    bool slotsThroughBinding_;
-    bool boxPairs_;
-    uint32_t splitSlots_;
-    bool keysFromTexels_;
-    bool siblingsFromTexels_;
-    uint32_t rowsPerSubgroup_;
-    bool visitsAsTexels_;
+    LbvhBottomUpConfig config_;
     ComputePipeline pipeline_;
 };
 
