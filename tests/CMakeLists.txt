@@ -32,6 +32,15 @@ if(RT_IMAGE_TESTS)
     gtest_discover_tests(rt_image_tests PROPERTIES LABELS image DISCOVERY_TIMEOUT 60)
 endif()
 
+# unit: the benchmark tools' summaries (tools/bench_summary.py), run by the Python that tools/setup.sh installs.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+    add_test(NAME BenchSummary.SpreadAndSideBySide
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_bench_summary.py
+                     ${PROJECT_SOURCE_DIR}/tools/bench_summary.py)
+    set_tests_properties(BenchSummary.SpreadAndSideBySide PROPERTIES LABELS unit)
+endif()
+
 if(RT_BUILD_FUZZERS)
     add_subdirectory(fuzz)
 endif()

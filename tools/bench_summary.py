@@ -4,10 +4,15 @@ our value, the baseline measured in the same run and the ratio (ours / baseline;
 a throughput). With several files (e.g. one per device or per commit), each file is a column group,
 so sorted vs unsorted, builder vs builder or device vs device sit side by side.
 
-Usage: tools/bench_summary.py RESULTS.jsonl [MORE.jsonl ...] [--csv OUT.csv]
+With --spread the files are repeats of one configuration (tools/bench_all.sh --repeat N): each figure
+gets one row with the number of runs and the median, minimum and maximum of its value and of its ratio,
+which is how far a figure can be trusted on a machine whose speed drifts between runs.
+
+Usage: tools/bench_summary.py RESULTS.jsonl [MORE.jsonl ...] [--spread] [--csv OUT.csv]
 """
 import csv
 import json
+import statistics
 import sys
 from collections import OrderedDict
 
@@ -30,20 +35,26 @@ def key(fig):
             fig.get("baseline", ""))
 
 
-def main(argv):
-    csv_path = None
-    if "--csv" in argv:
-        i = argv.index("--csv")
-        csv_path = argv[i + 1]
-        argv = argv[:i] + argv[i + 2:]
-    if not argv:
-        print(__doc__.strip(), file=sys.stderr)
-        return 2
-    runs = [(path, {key(f): f for f in load(path)}) for path in argv]
-    rows = OrderedDict()
-    for _, figs in runs:
-        for k in figs:
-            rows.setdefault(k, None)
+def spread_table(runs, rows):
+    """One row per figure over repeated runs: runs, then median/min/max of the value and of the ratio."""
+    header = ["bench", "case", "n", "metric", "baseline", "runs", "value median", "value min", "value max",
+              "ratio median", "ratio min", "ratio max"]
+    table = [header]
+    for k in rows:
+        found = [figs[k] for _, figs in runs if k in figs]
+        row = list(k) + [str(len(found))]
+        for field in ("value", "ratio"):
+            values = [f[field] for f in found if field in f]
+            if values:
+                fmt = "{:.4g}" if field == "value" else "{:.3f}"
+                row += [fmt.format(statistics.median(values)), fmt.format(min(values)), fmt.format(max(values))]
+            else:
+                row += ["", "", ""]
+        table.append(row)
+    return table
+
+
+def side_by_side_table(runs, rows):
     header = ["bench", "case", "n", "metric", "baseline"]
     for path, figs in runs:
         device = next((f.get("device", "") for f in figs.values()), "")
@@ -59,7 +70,27 @@ def main(argv):
                 row += [f"{f['value']:.4g}", f"{f['baseline_value']:.4g}" if "baseline_value" in f else "",
                         f"{f['ratio']:.3f}" if "ratio" in f else ""]
         table.append(row)
-    widths = [max(len(str(r[c])) for r in table) for c in range(len(header))]
+    return table
+
+
+def main(argv):
+    csv_path = None
+    if "--csv" in argv:
+        i = argv.index("--csv")
+        csv_path = argv[i + 1]
+        argv = argv[:i] + argv[i + 2:]
+    spread = "--spread" in argv
+    argv = [a for a in argv if a != "--spread"]
+    if not argv:
+        print(__doc__.strip(), file=sys.stderr)
+        return 2
+    runs = [(path, {key(f): f for f in load(path)}) for path in argv]
+    rows = OrderedDict()
+    for _, figs in runs:
+        for k in figs:
+            rows.setdefault(k, None)
+    table = spread_table(runs, rows) if spread else side_by_side_table(runs, rows)
+    widths = [max(len(str(r[c])) for r in table) for c in range(len(table[0]))]
     for r in table:
         print("  ".join(str(v).ljust(w) for v, w in zip(r, widths)))
     if csv_path:
