@@ -104,10 +104,12 @@ CliParseResult parseCommandLine(int argc, char** argv, CliOptions& o) {
     app.add_option("--seed", o.seed, "Random seed; the same seed gives the same image")->group(rendering);
 
     app.add_option("--bvh", o.bvhBuilder,
-                   "BVH builder: karras (Karras 2012), split-list (the seed's method) or ploc (Meister & Bittner "
-                   "2018: about SAH quality)")
+                   "BVH builder: karras (Karras 2012's tree in one bottom-up pass, Apetrei 2014), karras-top-down "
+                   "(the same tree by Karras's own method: one thread per inner node, then the box pass), "
+                   "split-list (the seed's method, the same tree) or ploc (Meister & Bittner 2018: about SAH "
+                   "quality)")
         ->group(rendering)
-        ->check(CLI::IsMember({"karras", "split-list", "ploc"}));
+        ->check(CLI::IsMember({"karras", "karras-top-down", "split-list", "ploc"}));
     app.add_option("--morton-bits", o.mortonBits, "Morton code width: 30 (k = 10) or 63 (k = 21)")
         ->group(rendering)
         ->check(CLI::IsMember({"30", "63"}));

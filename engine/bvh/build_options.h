@@ -13,7 +13,10 @@ namespace rt {
 enum class BuilderKind {
     SplitList,  // the seed's split-list construction: markers, compaction, stable sort by level
     Karras,     // Karras 2012's radix tree, built bottom-up as Apetrei 2014 (one thread per leaf)
-    Ploc,       // Meister & Bittner 2018's locally-ordered clustering over the sorted codes (SAH quality)
+    // The same tree by Karras 2012's own method: one thread per inner node finds its range and split by
+    // binary searches, then bvh/layout and a bottom-up box pass with atomic visit counters.
+    KarrasTopDown,
+    Ploc,  // Meister & Bittner 2018's locally-ordered clustering over the sorted codes (SAH quality)
 };
 
 enum class CentroidKind {
@@ -51,8 +54,10 @@ struct BuildOptions {
 inline BuilderKind parseBuilderKind(std::string_view text) {
     if (text == "split-list") return BuilderKind::SplitList;
     if (text == "karras") return BuilderKind::Karras;
+    if (text == "karras-top-down") return BuilderKind::KarrasTopDown;
     if (text == "ploc") return BuilderKind::Ploc;
-    throw std::invalid_argument("--bvh must be split-list, karras or ploc, not '" + std::string(text) + "'");
+    throw std::invalid_argument("--bvh must be split-list, karras, karras-top-down or ploc, not '" +
+                                std::string(text) + "'");
 }
 
 inline uint32_t parseMortonBits(std::string_view text) {
@@ -90,6 +95,8 @@ inline std::string toString(BuilderKind kind) {
     switch (kind) {
         case BuilderKind::SplitList: return "split-list";
         case BuilderKind::Karras: return "karras";
+        case BuilderKind::KarrasTopDown:
+            return "karras-top-down";
         case BuilderKind::Ploc: return "ploc";
     }
     return "unknown";
@@ -109,7 +116,8 @@ inline void validate(const BuildOptions& options) {
         throw std::invalid_argument("--max-leaf-size must be in 1..64");
     // The collapse turns a subtree into a range of the sorted order; PLOC's subtrees are not ranges.
     if (options.builder == BuilderKind::Ploc && options.maxLeafSize > 1)
-        throw std::invalid_argument("--max-leaf-size above 1 needs --bvh karras or split-list, not ploc");
+        throw std::invalid_argument(
+            "--max-leaf-size above 1 needs --bvh karras, karras-top-down or split-list, not ploc");
 }
 
 }  // namespace rt

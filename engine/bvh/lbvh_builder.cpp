@@ -11,6 +11,7 @@
 #include "engine/bvh/ploc_hierarchy.h"
 #include "engine/bvh/split_list_hierarchy.h"
 #include "engine/passes/bounds_pass.h"
+#include "engine/passes/karras_nodes_pass.h"
 #include "engine/passes/lbvh_bottom_up_pass.h"
 #include "engine/passes/lbvh_boxes_pass.h"
 #include "engine/passes/lbvh_collapse_pass.h"
@@ -56,8 +57,11 @@ struct LbvhBuilder::Impl {
                                              sort.buildsTexelPasses()}
                      : MortonHistogramFusion{}),
           morton(c, o.mortonBits, /* boxPairs = */ false, fusion) {
-        if (o.builder == BuilderKind::SplitList) {
-            splitList.emplace(c, o.mortonBits);
+        if (o.builder == BuilderKind::SplitList || o.builder == BuilderKind::KarrasTopDown) {
+            if (o.builder == BuilderKind::SplitList)
+                splitList.emplace(c, o.mortonBits);
+            else
+                karrasNodes.emplace(c, o.mortonBits);
             layout.emplace(c);
             boxes.emplace(c, o.mortonBits);
         } else if (o.builder == BuilderKind::Ploc) {
@@ -83,8 +87,10 @@ struct LbvhBuilder::Impl {
     // --bvh karras: Apetrei's bottom-up pass builds hierarchy, layout and boxes at once.
     std::optional<LbvhRootPass> root;
     std::optional<LbvhBottomUpPass> bottomUp;
-    // --bvh split-list: its hierarchy, then the renumbering and the boxes as separate passes.
+    // --bvh split-list and karras-top-down: their hierarchy, then the renumbering and the boxes as separate
+    // passes.
     std::optional<SplitListHierarchy> splitList;
+    std::optional<KarrasNodesPass> karrasNodes;
     std::optional<LbvhLayoutPass> layout;
     std::optional<LbvhBoxesPass> boxes;
     // --bvh ploc: the clustering writes hierarchy, layout and boxes at once (lbvh_root does n < 2).
@@ -143,7 +149,8 @@ void LbvhBuilder::reserve(uint32_t triangleCount) {
     const uint64_t keyBytes = 8;  // 30-bit codes share their word with the triangle id
     const bool sortIds = options_.mortonBits == 63;  // 30-bit keys carry their ids
     const uint64_t deviceBytes = m.ctx.info().deviceLocalBytes();
-    const bool split = options_.builder == BuilderKind::SplitList;
+    // The builders that emit the intermediate tree (bvh_build.h) for bvh/layout and bvh/boxes.
+    const bool split = m.layout.has_value();
     const bool karras = options_.builder == BuilderKind::Karras;
     // karras: the visit words as 32-bit texels with two far ends beside each (lbvh_bottom_up.comp), where
     // the device's choice or the tuning asks for it and a view may hold them.
@@ -408,8 +415,16 @@ void LbvhBuilder::recordTree(CommandRecorder& rec, VkDescriptorSet texels, uint3
         {
             auto scope = rec.scope("hierarchy");
             if (n >= 2) {
-                m.splitList->record(rec, m.sort, m.keys.address(), n, m.buildNodes.address(),
-                                    m.header.address());
+                if (m.splitList) {
+                    m.splitList->record(rec, m.sort, m.keys.address(), n, m.buildNodes.address(),
+                                        m.header.address());
+                } else {
+                    auto nodesScope = rec.scope("nodes");
+                    m.karrasNodes->record(rec,
+                                          gpu::BvhKarrasNodesPush{m.keys.address(), m.buildNodes.address(),
+                                                                  m.header.address(), n, 0});
+                    rec.barrier();
+                }
             }
         }
         {

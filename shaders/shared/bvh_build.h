@@ -27,10 +27,10 @@ RT_GPU_CONST kBvhSpecBoundsOverVertices = 2u;
 RT_GPU_CONST kBvhSpecBottomUpBarriers = 3u;
 RT_GPU_CONST kBvhSpecBottomUpCollapse = 4u;
 
-
-// One inner node of the binary radix tree, indexed by a builder-specific id in [0, n - 2]:
-// the split list's builder uses the split position (root = wherever it falls); bvh/layout maps it to the
-// split-position order of bvh_node.h. (Karras builds are written in that order directly, lbvh_bottom_up.comp.)
+// One inner node of the binary radix tree, indexed by a builder-specific id in [0, n - 2]: the split list
+// and Karras's top-down construction use the split position (root = wherever it falls); bvh/layout maps it
+// to the split-position order of bvh_node.h. (The default karras builds write that order directly,
+// lbvh_bottom_up.comp.)
 struct BvhBuildNode {
     uint left;    // child reference (see kBvhLeafFlag)
     uint right;
@@ -101,6 +101,15 @@ struct BvhSplitNodesPush {
     RtDeviceAddress markerCount;  // uint
     RtDeviceAddress buildNodes;   // out: n - 1 BvhBuildNode, id = split position
     RtDeviceAddress header;       // out: rootNode, rootSplit
+    uint primCount;
+    uint pad0;
+};
+
+// --bvh karras-top-down: Karras 2012's own construction, one thread per inner node (karras_nodes.comp).
+struct BvhKarrasNodesPush {
+    RtDeviceAddress keys;        // sorted Morton codes
+    RtDeviceAddress buildNodes;  // out: n - 1 BvhBuildNode, id = the split position (as the split list's)
+    RtDeviceAddress header;      // out: rootNode, rootSplit
     uint primCount;
     uint pad0;
 };
@@ -227,6 +236,7 @@ static_assert(sizeof(rt::gpu::BvhSplitMarkersPush) == 24);
 static_assert(sizeof(rt::gpu::BvhSplitArgsPush) == 32);
 static_assert(sizeof(rt::gpu::BvhSplitUnpackPush) == 32);
 static_assert(sizeof(rt::gpu::BvhSplitNodesPush) == 56);
+static_assert(sizeof(rt::gpu::BvhKarrasNodesPush) == 32);
 static_assert(sizeof(rt::gpu::BvhBoxesPush) == 64);
 static_assert(sizeof(rt::gpu::BvhLayoutPush) == 72);
 static_assert(sizeof(rt::gpu::BvhCollapsePush) == 64);

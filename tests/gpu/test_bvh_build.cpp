@@ -191,7 +191,7 @@ TEST_F(BvhBuildTest, CodesOnAnArbitraryBoxAreTheCpuCodesOfTheGpuBox) {
     }
 }
 
-TEST_F(BvhBuildTest, BothBuildersMatchTheCpuTreeNodeForNode) {
+TEST_F(BvhBuildTest, RadixTreeBuildersMatchTheCpuTreeNodeForNode) {
     // Sizes around the workgroup (256) and a million: lavapipe caps each lane group's loop iterations,
     // so per-invocation loops must stay short at any size.
     for (uint32_t n : {2u, 3u, 255u, 256u, 257u, 1000u, 100003u, 1u << 20}) {
@@ -199,7 +199,8 @@ TEST_F(BvhBuildTest, BothBuildersMatchTheCpuTreeNodeForNode) {
         for (uint32_t bits : {30u, 63u}) {
             if (n == (1u << 20) && bits == 63) continue;  // one million-triangle case keeps the suite short
             BvhHost karras;
-            for (BuilderKind builder : {BuilderKind::Karras, BuilderKind::SplitList}) {
+            for (BuilderKind builder :
+                 {BuilderKind::Karras, BuilderKind::KarrasTopDown, BuilderKind::SplitList}) {
                 SCOPED_TRACE(std::to_string(n) + " triangles, " + std::to_string(bits) + " bits, " +
                              toString(builder));
                 GpuBuild g = buildOnGpu(ctx(), s, BuildOptions{builder, bits});
@@ -213,7 +214,7 @@ TEST_F(BvhBuildTest, BothBuildersMatchTheCpuTreeNodeForNode) {
                 if (builder == BuilderKind::Karras) {
                     karras = g.bvh;
                 } else {
-                    expectSameNodes(g.bvh, karras, "split-list vs karras");
+                    expectSameNodes(g.bvh, karras, toString(builder) + " vs karras");
                 }
             }
         }
@@ -366,7 +367,8 @@ TEST_F(BvhBuildTest, DegenerateScenes) {
     };
     for (Case c : {Case{"empty", &empty}, Case{"one", &one}, Case{"point", &point}, Case{"flat", &flat},
                    Case{"line", &line}}) {
-        for (BuilderKind builder : {BuilderKind::Karras, BuilderKind::SplitList}) {
+        for (BuilderKind builder :
+             {BuilderKind::Karras, BuilderKind::KarrasTopDown, BuilderKind::SplitList}) {
             for (uint32_t bits : {30u, 63u}) {
                 SCOPED_TRACE(std::string(c.name) + ", " + toString(builder) + ", " + std::to_string(bits));
                 GpuBuild g = buildOnGpu(ctx(), *c.soup, BuildOptions{builder, bits});
@@ -431,7 +433,8 @@ TEST_F(BvhBuildTest, MaxLeafSizeCollapsesSmallSubtrees) {
     for (uint32_t n : {2u, 5u, 3000u, 65537u}) {
         const Soup s = randomSoup(n, 300 + n);
         for (uint32_t maxLeaf : {2u, 4u, 7u}) {
-            for (BuilderKind builder : {BuilderKind::Karras, BuilderKind::SplitList}) {
+            for (BuilderKind builder :
+                 {BuilderKind::Karras, BuilderKind::KarrasTopDown, BuilderKind::SplitList}) {
                 SCOPED_TRACE(std::to_string(n) + " triangles, leaves <= " + std::to_string(maxLeaf) + ", " +
                              toString(builder));
                 GpuBuild g =
@@ -451,7 +454,8 @@ TEST_F(BvhBuildTest, MaxLeafSizeCollapsesSmallSubtrees) {
 }
 
 TEST_F(BvhBuildTest, StagesAreTimedUnderBvh) {
-    for (BuilderKind builder : {BuilderKind::Karras, BuilderKind::SplitList, BuilderKind::Ploc}) {
+    for (BuilderKind builder :
+         {BuilderKind::Karras, BuilderKind::KarrasTopDown, BuilderKind::SplitList, BuilderKind::Ploc}) {
         GpuBuild g = buildOnGpu(ctx(), randomSoup(5000, 3), BuildOptions{builder});
         for (const char* stage :
              {"bvh", "bvh/bounds", "bvh/morton", "bvh/sort", "bvh/hierarchy", "bvh/boxes", "bvh/layout"}) {

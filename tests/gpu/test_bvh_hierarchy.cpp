@@ -82,6 +82,7 @@ protected:
             {BuilderKind::Karras, NodeAccess::Binding},
             {BuilderKind::Karras, NodeAccess::Address},
             {BuilderKind::Karras, NodeAccess::SplitBindings},
+            {BuilderKind::KarrasTopDown, NodeAccess::Binding},
             {BuilderKind::SplitList, NodeAccess::Binding}};
         for (auto [kind, access] : configs) {
             const char* accessName = access == NodeAccess::Address         ? " (nodes by address)"

@@ -94,13 +94,16 @@ TEST(RendertoolRun, TestPatternAndEveryBuilderRender) {
     auto karras = run("", common + "--bvh karras -o " + (dir / "k.exr").string());
     auto split = run("", common + "--bvh split-list --morton-bits 63 -o " + (dir / "s.exr").string());
     auto ploc = run("", common + "--bvh ploc -o " + (dir / "p.exr").string());
+    auto topDown = run("", common + "--bvh karras-top-down -o " + (dir / "d.exr").string());
     ASSERT_EQ(karras.exitCode, 0) << karras.output;
     ASSERT_EQ(split.exitCode, 0) << split.output;
     ASSERT_EQ(ploc.exitCode, 0) << ploc.output;
+    ASSERT_EQ(topDown.exitCode, 0) << topDown.output;
     // Every builder makes a tree over the same triangles, and the closest hit does not depend on the tree
     // (ties go to the smallest triangle id), so the primary hits and the image agree.
     EXPECT_EQ(readExr(dir / "k.exr").rgba, readExr(dir / "s.exr").rgba);
     EXPECT_EQ(readExr(dir / "k.exr").rgba, readExr(dir / "p.exr").rgba);
+    EXPECT_EQ(readExr(dir / "k.exr").rgba, readExr(dir / "d.exr").rgba);
     auto badScene = dir / "bad.gltf";
     std::ofstream(badScene) << "{ not json";
     auto r = run("", common + badScene.string() + " -o " + (dir / "b.exr").string());
