@@ -295,7 +295,10 @@ GpuResult buildGpu(const Context& ctx, const GpuSceneGeometry& geometry, const B
 }
 
 std::string configName(const BuildOptions& o) {
-    const char* builder = o.builder == BuilderKind::Karras ? "karras" : o.builder == BuilderKind::Ploc ? "ploc" : "split";
+    const char* builder = o.builder == BuilderKind::Karras          ? "karras"
+                          : o.builder == BuilderKind::KarrasTopDown ? "karras-td"
+                          : o.builder == BuilderKind::Ploc          ? "ploc"
+                                                                    : "split";
     return builder + std::to_string(o.mortonBits) +
            (o.centroid == CentroidKind::Barycenter ? "-barycenter" : "") +
            (o.lattice == MortonLattice::Box ? "-box" : "");
@@ -369,6 +372,7 @@ private:
                                        {{BuilderKind::Karras, 63}},
                                        {{BuilderKind::Karras, 30, CentroidKind::Barycenter}},
                                        {{BuilderKind::Karras, 30, CentroidKind::BBox, 1, MortonLattice::Box}},
+                                       {{BuilderKind::KarrasTopDown, 30}},
                                        {{BuilderKind::SplitList, 30}},
                                        {{BuilderKind::SplitList, 63}},
                                        {{BuilderKind::Ploc, 30}}};
