@@ -150,7 +150,7 @@ void LbvhBuilder::reserve(uint32_t triangleCount) {
     const bool sortIds = options_.mortonBits == 63;  // 30-bit keys carry their ids
     const uint64_t deviceBytes = m.ctx.info().deviceLocalBytes();
     // The builders that emit the intermediate tree (bvh_build.h) for bvh/layout and bvh/boxes.
-    const bool split = m.layout.has_value();
+    const bool intermediateTree = m.layout.has_value();
     const bool karras = options_.builder == BuilderKind::Karras;
     // karras: the visit words as 32-bit texels with two far ends beside each (lbvh_bottom_up.comp), where
     // the device's choice or the tuning asks for it and a view may hold them.
@@ -158,10 +158,10 @@ void LbvhBuilder::reserve(uint32_t triangleCount) {
     const bool visitsAsTexels = karras && inner * 3 <= m.ctx.info().maxTexelBufferElements &&
                                 tuning_.hierarchyVisitsAsTexels.value_or(cpu);
     const uint64_t visitBytes = karras ? (visitsAsTexels ? 12 : 8) : 4;
-    // Per triangle: keys twice, ids (twice when they are the sort's values), (split list) leaf parents; per
-    // inner node: (split list) build node and visit count or (karras) visit word(s), node, parent.
-    uint64_t need = 48 + n * (2 * keyBytes + (sortIds ? 8 : 4) + (split ? 4 : 0)) +
-                    inner * ((split ? 24 : 0) + (m.ploc ? 0 : visitBytes) + 64 + 4) +
+    // Per triangle: keys twice, ids (twice when they are the sort's values), (intermediate tree) leaf parents;
+    // per inner node: (intermediate tree) build node and visit count or (karras) visit word(s), node, parent.
+    uint64_t need = 48 + n * (2 * keyBytes + (sortIds ? 8 : 4) + (intermediateTree ? 4 : 0)) +
+                    inner * ((intermediateTree ? 24 : 0) + (m.ploc ? 0 : visitBytes) + 64 + 4) +
                     (options_.maxLeafSize > 1 ? inner * (64 + 4 + 8 + 4 + 4) : 0) +
                     m.sort.scratchBytes(static_cast<uint32_t>(n)) +
                     (m.sort.buildsTexelPasses() ? m.sort.scratchTexels(static_cast<uint32_t>(n)) * 4 : 0);
@@ -200,7 +200,7 @@ void LbvhBuilder::reserve(uint32_t triangleCount) {
     if (sortIds) m.primIdsAlt = Buffer(ctx, n * 4, local, "bvh/prim-ids-alt");
     m.sortScratch = Buffer(ctx, std::max<uint64_t>(m.sort.scratchBytes(static_cast<uint32_t>(n)), 16), local,
                            "bvh/sort-scratch");
-    if (split) {
+    if (intermediateTree) {
         m.buildNodes = Buffer(ctx, inner * sizeof(gpu::BvhBuildNode), local, "bvh/build-nodes");
         m.leafParents = Buffer(ctx, n * 4, local, "bvh/leaf-parents");
     }
