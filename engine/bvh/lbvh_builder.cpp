@@ -61,7 +61,7 @@ struct LbvhBuilder::Impl {
             if (o.builder == BuilderKind::SplitList)
                 splitList.emplace(c, o.mortonBits);
             else
-                karrasNodes.emplace(c, o.mortonBits);
+                karrasNodes.emplace(c, o.mortonBits, t.hierarchyKeysFromTexels.value_or(c.info().isCpu()));
             layout.emplace(c);
             boxes.emplace(c, o.mortonBits);
         } else if (o.builder == BuilderKind::Ploc) {
@@ -108,8 +108,9 @@ struct LbvhBuilder::Impl {
     // --max-leaf-size > 1: the full tree that bvh/collapse reduces into nodes/parents.
     Buffer treeNodes, treeParents, ranges, keep, newIds, scanScratch;
     BindingSet slotSet;  // karras: the tree's node array as lbvh_bottom_up's storage-buffer binding
+    BindingSet keySet;   // karras-top-down: the sorted keys' texels for karras_nodes
     std::optional<RadixKeyTexels> keyTexels;  // bvh/keys and bvh/keys-alt as texels, for bvh/sort
-    TexelBufferView sortedKeysView;           // karras: bvh/keys as RG32UI texels, for lbvh_bottom_up
+    TexelBufferView sortedKeysView;           // karras (-top-down): bvh/keys as RG32UI texels
     Buffer placeholderKeys;                   // what sortedKeysView views when bvh/keys is too long for it
     TexelBufferView visitTexels;              // karras: bvh/visit-counts as R32UI storage texels
     Buffer placeholderVisits;                 // what visitTexels views when the pass exchanges by address
@@ -175,6 +176,7 @@ void LbvhBuilder::reserve(uint32_t triangleCount) {
     // Release the old set first so that growing never holds two sets at once.
     m.keyTexels.reset();
     m.slotSet = BindingSet();
+    m.keySet = BindingSet();
     m.sortedKeysView = TexelBufferView();
     m.nodeTexels = TexelBufferView();
     m.visitTexels = TexelBufferView();
@@ -186,7 +188,8 @@ void LbvhBuilder::reserve(uint32_t triangleCount) {
         Buffer(ctx, sizeof(gpu::BvhBuildHeader), local, "bvh/header", VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
     const bool keysFit = RadixKeyTexels::fits(ctx, m.sort, static_cast<uint32_t>(n));
     const bool keyTexels = m.sort.buildsTexelPasses() && keysFit;
-    const VkBufferUsageFlags keyUsage = keyTexels || karras ? VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT : 0;
+    const VkBufferUsageFlags keyUsage =
+        keyTexels || karras || m.karrasNodes ? VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT : 0;
     m.keys = Buffer(ctx, n * keyBytes, local, "bvh/keys", keyUsage);
     m.primIds = Buffer(ctx, n * 4, local, "bvh/prim-ids");
     m.keysAlt = Buffer(ctx, n * keyBytes, local, "bvh/keys-alt", keyUsage);
@@ -226,6 +229,16 @@ void LbvhBuilder::reserve(uint32_t triangleCount) {
                    "bvh/collapse/scan-scratch");
     }
     if (m.splitList) m.splitList->reserve(static_cast<uint32_t>(n), m.sort);
+    if (m.karrasNodes) {
+        // Keys too many for a texel view are read by address (the pass binds a placeholder view then).
+        const bool keysFromTexels = keysFit && tuning_.hierarchyKeysFromTexels.value_or(cpu);
+        if (keysFromTexels != m.karrasNodes->keysFromTexels())
+            m.karrasNodes.emplace(ctx, options_.mortonBits, keysFromTexels);
+        m.sortedKeysView = viewOrPlaceholder(ctx, m.keys, keysFit, m.placeholderKeys,
+                                             VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, VK_FORMAT_R32G32_UINT, 8,
+                                             "bvh/keys-view");
+        m.keySet = m.karrasNodes->makeKeySet(ctx, m.sortedKeysView);
+    }
     if (m.ploc) m.ploc->reserve(static_cast<uint32_t>(n));
     if (m.bottomUp) {
         const Buffer& tree = options_.maxLeafSize > 1 ? m.treeNodes : m.nodes;
@@ -422,7 +435,8 @@ void LbvhBuilder::recordTree(CommandRecorder& rec, VkDescriptorSet texels, uint3
                     auto nodesScope = rec.scope("nodes");
                     m.karrasNodes->record(rec,
                                           gpu::BvhKarrasNodesPush{m.keys.address(), m.buildNodes.address(),
-                                                                  m.header.address(), n, 0});
+                                                                  m.header.address(), n, 0},
+                                          m.keySet.set());
                     rec.barrier();
                 }
             }

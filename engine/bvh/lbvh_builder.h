@@ -60,8 +60,8 @@ struct LbvhBuilderTuning {
     // bvh/sort reads its input codes through texel views of bvh/keys and bvh/keys-alt (RadixKeyTexels);
     // unset = the device's choice (on for CPU devices, where it was measured; docs/bvh.md, "Round 5").
     std::optional<bool> sortKeysFromTexels;
-    // karras: lbvh_bottom_up reads the sorted codes through a texel view of bvh/keys; unset = the device's
-    // choice (on for CPU devices, where it was measured).
+    // karras: lbvh_bottom_up reads the sorted codes through a texel view of bvh/keys, and karras-top-down's
+    // searches do; unset = the device's choice (on for CPU devices, where it was measured).
     std::optional<bool> hierarchyKeysFromTexels;
     // karras: the climb reads the sibling's child slot through a storage texel view of the node array;
     // unset = the device's choice (on for CPU devices, where it was measured).

@@ -12,7 +12,7 @@
 // at the higher level. bvh/layout and bvh/boxes (atomic visit counters) then finish the tree exactly as
 // for the split list, so both builders give byte-identical nodes.
 // Every loop runs at most 31 times per invocation (n < 2^30): far under lavapipe's per-lane-group cap.
-// Contract: reads keys[n] (n >= 2, sorted); writes buildNodes[n - 1] and header.rootNode / rootSplit.
+// Contract: reads keys[n] (n >= 2, sorted; by address or as the texels of set 0); writes buildNodes[n - 1] and header.rootNode / rootSplit.
 // Thread t < n - 1 makes inner node t's range, thread t < n links leaf t.
 #extension GL_GOOGLE_include_directive : require
 #include "shared/bvh_build.h"
@@ -22,16 +22,28 @@
 
 layout(push_constant, scalar) uniform Push { BvhKarrasNodesPush pc; };
 
+// The sorted keys as RG32UI texels (CPU devices, LbvhBuilderTuning::hierarchyKeysFromTexels): llvmpipe
+// gathers a texel fetch in one unrolled sequence, where a load by address loops over the lanes
+// (docs/bvh.md, "Round 5"), and the searches below load about 3 log2 n keys per thread.
+layout(constant_id = 3) const bool kKeysFromTexels = false;
+layout(set = 0, binding = 0) uniform usamplerBuffer sortedKeyTexels;
+
 uint gN;
+
+uint64_t loadKey(uint i) {
+    if (!kKeysFromTexels) return mortonLoadKey(pc.keys, i);
+    uint64_t word = packUint2x32(texelFetch(sortedKeyTexels, int(i)).xy);
+    return kMortonBits == 30u ? word & 0xFFFFFFFFul : word;
+}
 
 // δ(i, j): common prefix of the augmented keys at i and j; -1 when j lies outside [0, n - 1].
 int delta(uint i, uint64_t codeI, int64_t j) {
     if (j < 0l || j >= int64_t(gN)) return -1;
-    return mortonCommonPrefix(codeI, mortonLoadKey(pc.keys, uint(j)), i, uint(j));
+    return mortonCommonPrefix(codeI, loadKey(uint(j)), i, uint(j));
 }
 
 uint pairLevel(uint i) {
-    return mortonPairLevel(mortonLoadKey(pc.keys, i), mortonLoadKey(pc.keys, i + 1u), i);
+    return mortonPairLevel(loadKey(i), loadKey(i + 1u), i);
 }
 
 // The parent of the node over [a, b]: the enclosing pair with the higher level (a tree of n >= 2).
@@ -50,7 +62,7 @@ void main() {
 
     if (t + 1u < gN) {
         const uint i = t;
-        const uint64_t codeI = mortonLoadKey(pc.keys, i);
+        const uint64_t codeI = loadKey(i);
         const int64_t pos = int64_t(i);
         // The two neighbours never tie: equal codes fall back on the positions, whose prefixes differ.
         const int64_t d = delta(i, codeI, pos + 1l) > delta(i, codeI, pos - 1l) ? 1l : -1l;

@@ -345,6 +345,17 @@ TEST_F(BvhBuildTest, CpuDevicePathsGiveTheSameTree) {
             }));
             EXPECT_EQ(keys[0], keys[1]);
             expectSameNodes(trees[0], trees[1], "fused vs separate");
+            // karras-top-down's searches read the keys by address or as texels; the same tree either way.
+            for (bool keyTexels : {false, true}) {
+                LbvhBuilderTuning tuning;
+                tuning.hierarchyKeysFromTexels = keyTexels;
+                LbvhBuilder builder(ctx(), BuildOptions{BuilderKind::KarrasTopDown, bits}, tuning);
+                CommandRecorder rec(ctx());
+                builder.record(rec, geometry);
+                rec.submitAndWait();
+                expectSameNodes(builder.download(), trees[1],
+                                keyTexels ? "top-down, keys as texels" : "top-down, keys by address");
+            }
         }
     }
 }
