@@ -19,6 +19,7 @@ load that misses shows as time on the instruction after it. docs/trace.md ("Roun
 fetches as called functions, and single-use vector chains scalarized into those loops.
 """
 import argparse
+import bisect
 import collections
 import os
 import re
@@ -111,16 +112,26 @@ def main():
             continue
         asm = subprocess.run(["objdump", "-D", "-b", "binary", "-mi386:x86-64", f"--adjust-vma={lo:#x}", binary],
                              capture_output=True, text=True).stdout
+        instructions = []
+        for line in asm.splitlines():
+            m = re.match(r"\s*([0-9a-f]+):\s+((?:[0-9a-f]{2} )+)\s*(.*)", line)
+            if m and m.group(3).strip():
+                instructions.append((int(m.group(1), 16), m.group(3).strip()))
+        # A sample lands on the instruction that holds its address. objdump reads the pages linearly, so
+        # where llvmpipe put constants between functions it can fall out of step with the real instruction
+        # boundaries for a while; a sample inside a misread instruction then counts for the one that
+        # starts before it rather than being dropped.
+        starts = [address for address, _ in instructions]
+        counts = collections.Counter()
+        for ip, n in ips.items():
+            if lo <= ip < hi and starts:
+                counts[starts[max(bisect.bisect_right(starts, ip) - 1, 0)]] += n
         windows = collections.Counter()
         with open(f"{out}/{lo:x}.txt", "w") as listing:
-            for line in asm.splitlines():
-                m = re.match(r"\s*([0-9a-f]+):\s+((?:[0-9a-f]{2} )+)\s*(.*)", line)
-                if not m or not m.group(3).strip():
-                    continue
-                address = int(m.group(1), 16)
-                n = ips.get(address, 0)
+            for address, text in instructions:
+                n = counts.get(address, 0)
                 windows[address >> 6] += n
-                listing.write(f"{n:7d} {address:x} {m.group(3).strip()}\n")
+                listing.write(f"{n:7d} {address:x} {text}\n")
         print(f"\n{lo:#x}-{hi:#x}: {samples} samples ({100.0 * samples / max(total, 1):.1f} %), "
               f"{out}/{lo:x}.txt; hottest 64-byte windows:")
         for window, n in sorted(windows.items(), key=lambda kv: -kv[1])[:args.windows]:
