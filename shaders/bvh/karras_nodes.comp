@@ -10,10 +10,12 @@
 // The node is written under its split position, the id the split list uses too, and linked into its parent
 // the same way (split_nodes.comp): of the two pairs just outside its range, the parent is the one that splits
 // at the higher level. bvh/layout and bvh/boxes (atomic visit counters) then finish the tree exactly as
-// for the split list, so both builders give byte-identical nodes.
-// Every loop runs at most 31 times per invocation (n < 2^30): far under lavapipe's per-lane-group cap.
-// Contract: reads keys[n] (n >= 2, sorted; by address or as the texels of set 0); writes buildNodes[n - 1] and header.rootNode / rootSplit.
-// Thread t < n - 1 makes inner node t's range, thread t < n links leaf t.
+// for the split list, and the nodes come out byte for byte those of the split list and of --bvh karras.
+// Each of the three loops runs at most 31 times per invocation (n <= 2^30): far under lavapipe's cap on
+// the loop iterations of a lane group.
+// Contract: reads keys[n] (n >= 2, sorted; by address, or as the texels of set 0); writes buildNodes[n - 1]
+// and header.rootNode / rootSplit. Thread t < n - 1 makes the node whose range ends at t, thread t < n
+// links leaf t.
 #extension GL_GOOGLE_include_directive : require
 #include "shared/bvh_build.h"
 #include "shared/bvh_node.h"
