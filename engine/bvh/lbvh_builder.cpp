@@ -229,14 +229,16 @@ void LbvhBuilder::reserve(uint32_t triangleCount) {
                    "bvh/collapse/scan-scratch");
     }
     if (m.splitList) m.splitList->reserve(static_cast<uint32_t>(n), m.sort);
-    if (m.karrasNodes) {
-        // Keys too many for a texel view are read by address (the pass binds a placeholder view then).
-        const bool keysFromTexels = keysFit && tuning_.hierarchyKeysFromTexels.value_or(cpu);
-        if (keysFromTexels != m.karrasNodes->keysFromTexels())
-            m.karrasNodes.emplace(ctx, options_.mortonBits, keysFromTexels);
+    // Both karras passes read the sorted codes through this view (or, too many for it, by address with a
+    // placeholder bound).
+    if (m.karrasNodes || m.bottomUp)
         m.sortedKeysView = viewOrPlaceholder(ctx, m.keys, keysFit, m.placeholderKeys,
                                              VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, VK_FORMAT_R32G32_UINT, 8,
                                              "bvh/keys-view");
+    if (m.karrasNodes) {
+        const bool keysFromTexels = keysFit && tuning_.hierarchyKeysFromTexels.value_or(cpu);
+        if (keysFromTexels != m.karrasNodes->keysFromTexels())
+            m.karrasNodes.emplace(ctx, options_.mortonBits, keysFromTexels);
         m.keySet = m.karrasNodes->makeKeySet(ctx, m.sortedKeysView);
     }
     if (m.ploc) m.ploc->reserve(static_cast<uint32_t>(n));
@@ -266,9 +268,6 @@ void LbvhBuilder::reserve(uint32_t triangleCount) {
         m.nodeTexels = viewOrPlaceholder(ctx, tree, nodesFit, m.placeholderNodes,
                                          VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT, VK_FORMAT_R32G32B32A32_UINT, 16,
                                          "bvh/node-texels");
-        m.sortedKeysView = viewOrPlaceholder(ctx, m.keys, keysFit, m.placeholderKeys,
-                                             VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, VK_FORMAT_R32G32_UINT, 8,
-                                             "bvh/keys-view");
         m.visitTexels = viewOrPlaceholder(ctx, m.visitCounts, visitsAsTexels, m.placeholderVisits,
                                           VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT, VK_FORMAT_R32_UINT, 4,
                                           "bvh/visit-texels");
