@@ -7,7 +7,7 @@ add_custom_target(rt_git_commit
                   BYPRODUCTS ${RT_GIT_COMMIT_HEADER}
                   VERBATIM)
 
-add_library(rt_app STATIC cli_options.cpp render_job.cpp)
+add_library(rt_app STATIC cli_options.cpp render_job.cpp progress_bar.cpp interrupt.cpp)
 target_include_directories(rt_app PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(rt_app PUBLIC rt_engine CLI11::CLI11 PRIVATE rt_warnings)
 target_compile_definitions(rt_app PUBLIC RT_DEFAULT_SCENE="${CMAKE_SOURCE_DIR}/scenes/cornell_box.gltf")

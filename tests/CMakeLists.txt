@@ -13,7 +13,7 @@ target_compile_definitions(rt_test_support PUBLIC ${RT_TEST_DEFS})
 # unit: CPU only, no device.
 file(GLOB RT_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 add_executable(rt_unit_tests ${RT_UNIT_TESTS})
-target_link_libraries(rt_unit_tests PRIVATE rt_scene rt_io rt_test_support GTest::gtest_main rt_warnings)
+target_link_libraries(rt_unit_tests PRIVATE rt_scene rt_io rt_app rt_test_support GTest::gtest_main rt_warnings)
 add_dependencies(rt_unit_tests rendertool)
 gtest_discover_tests(rt_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
