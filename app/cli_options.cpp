@@ -1,6 +1,7 @@
 #include "app/cli_options.h"
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -40,6 +41,18 @@ std::optional<std::array<float, 3>> parseRgb(const std::string& value) {
 
 std::string versionString() { return std::string("rendertool ") + RT_VERSION + " (commit " + RT_GIT_COMMIT + ")"; }
 
+std::string CliOptions::joinedAovs() const {
+    std::string joined;
+    for (const std::string& aov : aovs) joined += (joined.empty() ? "" : ",") + aov;
+    return joined;
+}
+
+std::string CliOptions::formattedExposure() const {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", exposureEv);
+    return text;
+}
+
 std::vector<std::pair<std::string, std::string>> CliOptions::describe() const {
     return {
         {"scene", testPattern ? "(test pattern)" : scenePath.empty() ? RT_DEFAULT_SCENE : scenePath},
@@ -54,6 +67,9 @@ std::vector<std::pair<std::string, std::string>> CliOptions::describe() const {
         {"max_leaf_size", std::to_string(maxLeafSize)},
         {"output", outputPath},
         {"half", halfFloat ? "true" : "false"},
+        {"aov", aovs.empty() ? "none" : joinedAovs()},
+        {"preview", previewPath.empty() ? "none" : previewPath},
+        {"exposure", formattedExposure()},
         {"device", device.empty() ? "(best)" : device},
         {"validation", validation ? "true" : "false"},
         {"pipeline_cache", noPipelineCache ? "off" : "on"},
@@ -130,6 +146,25 @@ CliParseResult parseCommandLine(int argc, char** argv, CliOptions& o) {
     app.add_option("--timings-json", o.timingsJsonPath, "Write stage timings as JSON to FILE ('-' for stdout)")
         ->group(output);
     app.add_flag("-q,--quiet", o.quiet, "Print no stage table")->group(output);
+    app.add_option("--aov", o.aovs,
+                   "Extra EXR layers, comma-separated: albedo (albedo.R/G/B), normal (normal.X/Y/Z), depth "
+                   "(depth.Z)")
+        ->group(output)
+        ->type_name("LIST")
+        ->delimiter(',')
+        ->allow_extra_args(false)  // one comma-separated word, so "--aov albedo scene.gltf" keeps the scene
+        ->check(CLI::IsMember({"albedo", "normal", "depth"}))
+        ->default_str("none");
+    CLI::Option* preview =
+        app.add_option("--preview", o.previewPath,
+                       "Also write an 8-bit sRGB PNG preview (Khronos PBR Neutral tone mapping) to FILE.png")
+            ->group(output)
+            ->type_name("FILE.png");
+    app.add_option("--exposure", o.exposureEv, "Exposure of the --preview PNG in stops (2^EV); the EXR is unscaled")
+        ->group(output)
+        ->type_name("EV")
+        ->check(CLI::Range(-20.0f, 20.0f))
+        ->needs(preview);
 
     app.add_option("--device", o.device, "Vulkan device: an index from --list-devices or part of its name")
         ->group(device);
@@ -171,6 +206,17 @@ CliParseResult parseCommandLine(int argc, char** argv, CliOptions& o) {
         std::fprintf(stderr, "rendertool: error: -o,--output: %s\n", problem.c_str());
         return {true, 2};
     }
+    if (!o.previewPath.empty()) {
+        if (std::string problem = checkOutputPath(o.previewPath, ".png"); !problem.empty()) {
+            std::fprintf(stderr, "rendertool: error: --preview: %s\n", problem.c_str());
+            return {true, 2};
+        }
+    }
+    // "--aov albedo,albedo" or "--aov albedo --aov albedo" asks for one layer: keep the first of each.
+    std::vector<std::string> uniqueAovs;
+    for (const std::string& aov : o.aovs)
+        if (std::find(uniqueAovs.begin(), uniqueAovs.end(), aov) == uniqueAovs.end()) uniqueAovs.push_back(aov);
+    o.aovs = std::move(uniqueAovs);
     if (!o.timingsJsonPath.empty() && o.timingsJsonPath != "-") {
         std::filesystem::path dir = std::filesystem::path(o.timingsJsonPath).parent_path();
         std::error_code ec;

@@ -33,6 +33,9 @@ struct CliOptions {
     bool halfFloat = false;
     std::string timingsJsonPath;  // "-" = stdout
     bool quiet = false;
+    std::vector<std::string> aovs;  // extra EXR layers, each once, in the order given: albedo, normal, depth
+    std::string previewPath;        // empty: no PNG preview
+    float exposureEv = 0.0f;        // the preview's exposure in stops; the EXR is never scaled
     // Device
     std::string device;
     bool listDevices = false;
@@ -44,6 +47,8 @@ struct CliOptions {
 
     // The effective options, for the EXR metadata and the JSON report.
     std::vector<std::pair<std::string, std::string>> describe() const;
+    std::string joinedAovs() const;         // "albedo,depth"
+    std::string formattedExposure() const;  // "%g": "0", "-1.5"
 };
 
 struct CliParseResult {
