@@ -16,6 +16,9 @@ struct RenderResult {
     RgbaImage image;
     StageTimes times;
     std::vector<std::pair<std::string, double>> counters;  // e.g. bvh/nodes, frame/primary_rays
+    std::vector<ExrLayer> layers;                          // AOVs (albedo, normal, depth), written beside the beauty
+    ExrMetadata extraMetadata;  // what the renderer adds (spp, max depth, seed, render time, rays traced); a key
+                                // "spp" is written as the EXR attribute rendertool/render/spp
 };
 
 // Runs the job on `ctx`: the scene (default: the built-in Cornell box) through the preview renderer (GPU

@@ -137,3 +137,182 @@ TEST(RendertoolRun, NoVulkanDriverIsOneSentenceWithTheFix) {
 
 }  // namespace
 }  // namespace rt
+
+// The output side: the --preview PNG, its checks before any GPU work, and Ctrl-C (SIGINT) during a render.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <chrono>
+#include <iterator>
+#include <optional>
+#include <thread>
+#include <vector>
+
+#include "engine/io/png_preview.h"
+#include "engine/scene/image_decode.h"
+
+namespace rt {
+namespace {
+
+std::vector<uint8_t> fileBytes(const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST(RendertoolRun, PreviewPngIsTheExrToneMapped) {
+    auto dir = tempDir("preview");
+    auto r = run("", "-q --no-pipeline-cache --width 24 --height 16 --spp 1 -o " + (dir / "o.exr").string() +
+                         " --preview " + (dir / "p.png").string() + " --exposure 1");
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    RgbaImage exr = readExr(dir / "o.exr");
+    std::vector<uint8_t> png = fileBytes(dir / "p.png");
+    std::string why;
+    auto decoded = scene::decodeImage(png.data(), png.size(), 1 << 20, &why);
+    ASSERT_TRUE(decoded) << why;
+    ASSERT_EQ(decoded->width, 24u);
+    ASSERT_EQ(decoded->height, 16u);
+    // Every byte is the EXR's float pixel through the preview's own mapping at 2^1: same image, same rows.
+    size_t mismatches = 0, lit = 0;
+    for (int y = 0; y < 16; ++y)
+        for (int x = 0; x < 24; ++x) {
+            std::array<uint8_t, 3> expected = previewPixel(exr.pixel(x, y), 2.0f);
+            const uint8_t* got = &decoded->rgba8[(static_cast<size_t>(y) * 24 + x) * 4];
+            for (int c = 0; c < 3; ++c) mismatches += got[c] != expected[c];
+            lit += got[0] + got[1] + got[2] > 0;
+        }
+    EXPECT_EQ(mismatches, 0u);
+    EXPECT_GT(lit, 24u * 16u / 2);  // the Cornell box fills the frame: not a black image
+    std::map<std::string, std::string> attributes;
+    ExrMetadata meta;
+    readExr(dir / "o.exr", &meta);
+    attributes.insert(meta.begin(), meta.end());
+    EXPECT_EQ(attributes["rendertool/option/preview"], (dir / "p.png").string());
+    EXPECT_EQ(attributes["rendertool/option/exposure"], "1");
+    for (const auto& e : std::filesystem::directory_iterator(dir))
+        EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
+    std::filesystem::remove_all(dir);
+}
+
+// Refused as bad command lines (exit 2) with no Vulkan driver at all: had they reached the device, the exit
+// would be 1 with the driver message, so the checks come before any GPU work.
+TEST(RendertoolRun, BadPreviewOptionsAreRefusedBeforeAnyGpuWork) {
+    auto dir = tempDir("badpreview");
+    const std::string noDriver = "VK_DRIVER_FILES=/nonexistent/icd.json VK_ICD_FILENAMES=/nonexistent/icd.json";
+    const std::string out = " -q -o " + (dir / "o.exr").string();
+    const std::string png = (dir / "p.png").string();
+    // Each bad command line and the option its one line of error must name.
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {" --preview /nonexistent-dir-rt/p.png", "--preview"},  // no such directory
+        {" --preview " + (dir / "p.jpg").string(), "--preview"},  // not a .png
+        {" --preview " + dir.string() + "/", "--preview"},       // a directory
+        {" --exposure 1", "--exposure"},                          // no preview to expose
+        {" --preview " + png + " --exposure banana", "--exposure"},
+        {" --preview " + png + " --exposure 100", "--exposure"},
+        {" --aov albedo,speed", "--aov"},
+    };
+    for (const auto& [args, option] : cases) {
+        auto r = run(noDriver, out + args);
+        EXPECT_EQ(r.exitCode, 2) << args << "\n" << r.output;
+        EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << args << "\n" << r.output;
+        EXPECT_NE(r.output.find(option), std::string::npos) << args << "\n" << r.output;
+    }
+    if (::geteuid() != 0) {  // root can write anywhere
+        std::filesystem::create_directories(dir / "ro");
+        std::filesystem::permissions(dir / "ro",
+                                     std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec);
+        auto r = run(noDriver, out + " --preview " + (dir / "ro" / "p.png").string());
+        EXPECT_EQ(r.exitCode, 2) << r.output;
+        EXPECT_NE(r.output.find("not writable"), std::string::npos) << r.output;
+        std::filesystem::remove(dir / "ro");
+    }
+    EXPECT_TRUE(std::filesystem::is_empty(dir));  // neither output was started
+    std::filesystem::remove_all(dir);
+}
+
+// rendertool started as a child whose stdout and stderr go to `logPath`. Everything is prepared before
+// fork(): this process may have driver threads, so the child makes only async-signal-safe calls.
+pid_t startRendertool(const std::vector<std::string>& args, const std::filesystem::path& logPath) {
+    std::vector<char*> argv{const_cast<char*>(RT_RENDERTOOL_EXE)};
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    const std::string log = logPath.string();
+    pid_t pid = ::fork();
+    if (pid != 0) return pid;
+    int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(fd, 1);
+    ::dup2(fd, 2);
+    // A test run from a background job inherits SIGINT ignored, and rendertool rightly keeps ignoring it
+    // then; the default disposition gives the child what a terminal's Ctrl-C would meet.
+    ::signal(SIGINT, SIG_DFL);
+    ::execv(RT_RENDERTOOL_EXE, argv.data());
+    ::_exit(127);
+}
+
+// The child's wait status once it ends within `seconds`; else it is killed and nullopt returned.
+std::optional<int> waitAtMost(pid_t pid, double seconds) {
+    auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    int status = 0;
+    while (std::chrono::steady_clock::now() < deadline) {
+        if (::waitpid(pid, &status, WNOHANG) == pid) return status;
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    ::kill(pid, SIGKILL);
+    ::waitpid(pid, &status, 0);
+    return std::nullopt;
+}
+
+std::string fileText(const std::filesystem::path& path) {
+    std::vector<uint8_t> bytes = fileBytes(path);
+    return {bytes.begin(), bytes.end()};
+}
+
+// A render far longer than the test (65536 spp of the default job) gets SIGINT once it is under way: it
+// must stop at the renderer's next check between batches, exit 130 within a few seconds and write none of
+// its three outputs.
+TEST(RendertoolRun, SigintStopsARenderWithExit130AndNoOutput) {
+    auto dir = tempDir("sigint");
+    auto outputs = dir / "out";
+    std::filesystem::create_directories(outputs);
+    pid_t pid = startRendertool({"--no-pipeline-cache", "--spp", "65536", "-o", (outputs / "o.exr").string(),
+                                 "--preview", (outputs / "p.png").string(), "--timings-json",
+                                 (outputs / "t.json").string()},
+                                dir / "log.txt");
+    ASSERT_GT(pid, 0);
+    std::this_thread::sleep_for(std::chrono::seconds(3));  // past start-up: loading, pipelines, warm-up
+    ASSERT_EQ(::kill(pid, SIGINT), 0);
+    std::optional<int> status = waitAtMost(pid, 10.0);
+    ASSERT_TRUE(status) << "still running 10 s after SIGINT; killed. Output:\n" << fileText(dir / "log.txt");
+    ASSERT_TRUE(WIFEXITED(*status)) << "ended by signal " << WTERMSIG(*status);
+    EXPECT_EQ(WEXITSTATUS(*status), 130) << fileText(dir / "log.txt");
+    EXPECT_NE(fileText(dir / "log.txt").find("rendertool: interrupted; no output written"), std::string::npos)
+        << fileText(dir / "log.txt");
+    EXPECT_TRUE(std::filesystem::is_empty(outputs));  // no EXR, PNG, JSON, nor a temporary sibling
+    std::filesystem::remove_all(dir);
+}
+
+// The first SIGINT restores the default action, so a second one ends even a run whose renderer is slow to
+// reach its next check: the process is gone within a few seconds either way, with no output.
+TEST(RendertoolRun, ASecondSigintEndsTheRunAtOnce) {
+    auto dir = tempDir("sigint2");
+    auto outputs = dir / "out";
+    std::filesystem::create_directories(outputs);
+    pid_t pid = startRendertool({"-q", "--no-pipeline-cache", "--spp", "65536", "-o", (outputs / "o.exr").string()},
+                                dir / "log.txt");
+    ASSERT_GT(pid, 0);
+    std::this_thread::sleep_for(std::chrono::seconds(3));
+    ASSERT_EQ(::kill(pid, SIGINT), 0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    ::kill(pid, SIGINT);  // may find the process already gone, if the first one was enough
+    std::optional<int> status = waitAtMost(pid, 5.0);
+    ASSERT_TRUE(status) << "still running 5 s after the second SIGINT; killed. Output:\n" << fileText(dir / "log.txt");
+    const bool killedBySigint = WIFSIGNALED(*status) && WTERMSIG(*status) == SIGINT;
+    const bool cleanStop = WIFEXITED(*status) && WEXITSTATUS(*status) == 130;
+    EXPECT_TRUE(killedBySigint || cleanStop) << fileText(dir / "log.txt");
+    EXPECT_FALSE(std::filesystem::exists(outputs / "o.exr"));
+    std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace rt
