@@ -39,6 +39,16 @@ if(Python3_Interpreter_FOUND)
              COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_bench_summary.py
                      ${PROJECT_SOURCE_DIR}/tools/bench_summary.py)
     set_tests_properties(BenchSummary.SpreadAndSideBySide PROPERTIES LABELS unit)
+    # The Mitsuba peer renderer's tools (tools/mitsuba): the converter needs only python3; the render
+    # test needs build/mitsuba-venv (tools/mitsuba_setup.sh) and is skipped (exit 77) without it.
+    add_test(NAME MitsubaTools.Convert
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_mitsuba_tools.py
+                     ${PROJECT_SOURCE_DIR} convert)
+    add_test(NAME MitsubaTools.Render
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_mitsuba_tools.py
+                     ${PROJECT_SOURCE_DIR} render)
+    set_tests_properties(MitsubaTools.Convert MitsubaTools.Render PROPERTIES LABELS unit)
+    set_tests_properties(MitsubaTools.Render PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 
 if(RT_BUILD_FUZZERS)
