@@ -350,6 +350,14 @@ class HierarchyAndLightsTest(unittest.TestCase):
         code, _, err = convert(self.d / "missing.gltf", self.d / "s.xml")
         self.assertEqual(code, 2)
         self.assertIn("missing.gltf", err)
+        # An accessor naming a buffer view the file lacks: one sentence, not a traceback.
+        doc = json.loads((self.d / "s.gltf").read_text())
+        doc["accessors"][0]["bufferView"] = 9
+        (self.d / "bad.gltf").write_text(json.dumps(doc))
+        code, _, err = convert(self.d / "bad.gltf", self.d / "s.xml")
+        self.assertEqual(code, 2)
+        self.assertEqual(len(err.strip().splitlines()), 1, err)
+        self.assertIn("bad.gltf is malformed glTF", err)
 
 
 class MitsubaRenderTest(unittest.TestCase):

@@ -254,6 +254,8 @@ def scene_nodes(doc, scene_index):
     stack = [(r, mat_identity(), ()) for r in reversed(roots)]
     while stack:
         n, parent, path = stack.pop()
+        if not isinstance(n, int) or not 0 <= n < len(nodes):
+            raise InputError(f"node {n} does not exist (the file has {len(nodes)} nodes)")
         if n in path:
             raise InputError(f"node {n} is its own ancestor")
         world = mat_mul(parent, mat_from_trs(nodes[n]))
@@ -768,6 +770,11 @@ def main(argv):
         return convert(args)
     except InputError as e:
         print(f"gltf_to_mitsuba: error: {e}", file=sys.stderr)
+        return 2
+    except (KeyError, IndexError, TypeError, ValueError, struct.error) as e:
+        # Checks above name the glTF object where a benchmark scene could plausibly go wrong; anything
+        # else malformed still ends in one sentence rather than a traceback.
+        print(f"gltf_to_mitsuba: error: {args.scene} is malformed glTF ({type(e).__name__}: {e})", file=sys.stderr)
         return 2
 
 
