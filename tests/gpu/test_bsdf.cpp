@@ -717,6 +717,10 @@ TEST(BsdfStatistics, HostGgxIntegralIsNormalized) {
     // (almost) nothing: checks of the integrator behind the furnace test.
     for (double alpha : {0.09, 0.36, 1.0}) EXPECT_NEAR(ggxHostIntegral(0.5, alpha, true), 1.0, 1e-6) << alpha;
     EXPECT_NEAR(ggxHostIntegral(0.7, 0.01), 1.0, 1e-3);
+    // A closed form: at alpha = 1, D = 1 / pi and Lambda(mu) = (1 / mu - 1) / 2, so at normal incidence
+    // (wi.z = 2 t^2 - 1 for t = m.z) the albedo is the integral of 2 (2 t^2 - 1) / t over [1 / sqrt(2), 1],
+    // which is 1 - ln 2: a single-scattering loss of ln 2 = 69%.
+    EXPECT_NEAR(ggxHostIntegral(1.0, 1.0), 1.0 - std::log(2.0), 1e-5);
 }
 
 TEST_F(BsdfTest, SamplingMatchesTheReportedPdf) {
