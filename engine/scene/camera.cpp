@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
+#include <vector>
+
+#include "engine/scene/enclosure.h"
 
 namespace rt::scene {
 namespace {
@@ -22,7 +26,8 @@ float boundingRadius(const glm::vec3& lo, const glm::vec3& hi) {
 
 }  // namespace
 
-Camera frameBounds(const glm::vec3& boundsMin, const glm::vec3& boundsMax, float aspect, float fovYRadians) {
+Camera frameBounds(const glm::vec3& boundsMin, const glm::vec3& boundsMax, float aspect, float fovYRadians,
+                   const glm::vec3& fromDirection) {
     const glm::vec3 centre = 0.5f * (boundsMin + boundsMax);
     const float radius = boundingRadius(boundsMin, boundsMax);
     const float safeAspect = aspect > 0.0f && std::isfinite(aspect) ? aspect : 1.0f;
@@ -31,40 +36,104 @@ Camera frameBounds(const glm::vec3& boundsMin, const glm::vec3& boundsMax, float
     Camera camera;
     camera.fovYRadians = fovYRadians;
     camera.target = centre;
-    camera.position = centre + glm::normalize(glm::vec3(0.4f, 0.3f, 1.0f)) * (radius / std::sin(halfFov));
+    camera.position = centre + glm::normalize(fromDirection) * (radius / std::sin(halfFov));
     camera.up = glm::vec3(0, 1, 0);
     return camera;
 }
 
-Camera frameInterior(const glm::vec3& boundsMin, const glm::vec3& boundsMax) {
-    const glm::vec3 centre = 0.5f * (boundsMin + boundsMax);
+namespace {
+
+// The longer horizontal axis (x or z: glTF is y-up) and the half extent along it.
+glm::vec3 interiorAxis(const glm::vec3& boundsMin, const glm::vec3& boundsMax, float& reach) {
     const glm::vec3 half = 0.5f * (boundsMax - boundsMin);
     const glm::vec3 axis = half.x > half.z ? glm::vec3(1, 0, 0) : glm::vec3(0, 0, 1);
-    const float reach = std::max(glm::dot(half, axis), 1e-3f);
+    reach = std::max(glm::dot(half, axis), 1e-3f);
+    return axis;
+}
+
+}  // namespace
+
+Camera frameInterior(const glm::vec3& boundsMin, const glm::vec3& boundsMax) {
+    float reach = 0.0f;
+    const glm::vec3 axis = interiorAxis(boundsMin, boundsMax, reach);
+    return frameInterior(boundsMin, boundsMax, 0.5f * (boundsMin + boundsMax) + axis * (0.5f * reach));
+}
+
+Camera frameInterior(const glm::vec3& boundsMin, const glm::vec3& boundsMax, const glm::vec3& standAt) {
+    const glm::vec3 centre = 0.5f * (boundsMin + boundsMax);
+    float reach = 0.0f;
+    const glm::vec3 axis = interiorAxis(boundsMin, boundsMax, reach);
+    const float side = glm::dot(standAt - centre, axis) >= 0.0f ? 1.0f : -1.0f;
     Camera camera;
     camera.fovYRadians = glm::radians(kInteriorFovDegrees);
-    camera.position = centre + axis * (0.5f * reach);
-    camera.target = centre - axis * reach;
+    camera.position = standAt;
+    // The far end, at the camera's own height and across-axis place, so that the view stays level.
+    camera.target = standAt + axis * (glm::dot(centre - standAt, axis) - side * reach);
     camera.up = glm::vec3(0, 1, 0);
     camera.framedInside = true;
     return camera;
 }
 
-bool looksLikeInterior(const Scene& scene, float threshold) {
-    const glm::vec3 centre = 0.5f * (scene.boundsMin + scene.boundsMax);
-    double inward = 0.0, total = 0.0;
-    for (const glm::uvec3& t : scene.triangles) {
-        const glm::vec3& a = scene.positions[t.x];
-        const glm::vec3& b = scene.positions[t.y];
-        const glm::vec3& c = scene.positions[t.z];
-        const double area = 0.5 * glm::length(glm::cross(b - a, c - a));
-        const glm::vec3 normal = scene.normals[t.x] + scene.normals[t.y] + scene.normals[t.z];
-        const glm::vec3 toCentre = centre - (a + b + c) / 3.0f;
-        if (!std::isfinite(area)) continue;
-        total += area;
-        if (glm::dot(normal, toCentre) > 0.0f) inward += area;
+namespace {
+
+// The view from a camera is worth keeping when its rays meet more surfaces that face it than surfaces
+// turned away (a 24 x 18 grid of rays over the image is plenty to tell the two apart).
+bool showsFrontFaces(const Scene& scene, const Camera& camera, float aspect, float tMin) {
+    PinholeView view;
+    view.position = camera.position;
+    view.forward = glm::normalize(camera.target - camera.position);
+    view.right = glm::normalize(glm::cross(view.forward, camera.up));
+    view.up = glm::cross(view.right, view.forward);
+    view.halfHeight = std::tan(0.5f * camera.fovYRadians);
+    view.halfWidth = view.halfHeight * (aspect > 0.0f && std::isfinite(aspect) ? aspect : 1.0f);
+    const ViewCoverage seen = measureView(scene.positions, scene.normals, scene.triangles, view, 24, 18, tMin);
+    return seen.front > seen.back;
+}
+
+struct DefaultFraming {
+    Camera camera;
+    bool inside = false;
+};
+
+DefaultFraming chooseDefaultFraming(const Scene& scene, float aspect) {
+    const glm::vec3 lo = scene.boundsMin, hi = scene.boundsMax;
+    DefaultFraming result{frameBounds(lo, hi, aspect), false};
+    if (scene.triangles.empty()) return result;
+    const float tMin = 1e-5f * std::max(glm::length(hi - lo), 1e-6f);
+    if (showsFrontFaces(scene, result.camera, aspect, tMin)) return result;
+    // About two cells per triangle, so that a cell holds a few triangles of a dense mesh (the grid
+    // stops at 128 cells per axis).
+    const uint64_t targetCells = std::clamp<uint64_t>(2 * uint64_t{scene.triangles.size()}, 4096, 1u << 21);
+    const TriangleGrid grid(scene.positions, scene.normals, scene.triangles, targetCells);
+
+    const glm::vec3 centre = 0.5f * (lo + hi);
+    float reach = 0.0f;
+    const glm::vec3 axis = interiorAxis(lo, hi, reach);
+    // In the order the camera would stand at them: frameInterior's point, its mirror image, the centre.
+    const glm::vec3 points[3] = {centre + axis * (0.5f * reach), centre - axis * (0.5f * reach), centre};
+    static const std::vector<glm::vec3> directions = sphereDirections(kEnclosureRays);
+    std::optional<Enclosure> measured[3];
+    auto enclosureAt = [&](int i) -> const Enclosure& {
+        if (!measured[i]) measured[i] = measureEnclosure(grid, points[i], directions, tMin);
+        return *measured[i];
+    };
+    const bool interior = enclosureAt(2).front >= kInteriorEnclosure || enclosureAt(0).front >= kInteriorEnclosure ||
+                          enclosureAt(1).front >= kInteriorEnclosure;
+    if (!interior) return result;
+    for (int i = 0; i < 3; ++i) {
+        if (enclosureAt(i).front >= kStandingEnclosure) return {frameInterior(lo, hi, points[i]), true};
     }
-    return total > 0.0 && inward / total > threshold;
+    return {frameInterior(lo, hi, centre), true};  // unreachable: the enclosed point qualifies
+}
+
+}  // namespace
+
+Camera defaultCamera(const Scene& scene, float aspect) {
+    return chooseDefaultFraming(scene, aspect).camera;
+}
+
+bool looksLikeInterior(const Scene& scene) {
+    return chooseDefaultFraming(scene, 1.0f).inside;
 }
 
 Camera cameraFromNode(const glm::dmat4& worldFromCamera, float yfovRadians, float aspectRatio,

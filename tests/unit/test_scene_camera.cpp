@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "engine/scene/camera.h"
 #include "engine/scene/gltf_loader.h"
@@ -70,6 +71,113 @@ TEST(SceneCamera, ClosedRoomsAreSeenFromInside) {
     EXPECT_TRUE(inside.framedInside);
     EXPECT_TRUE(glm::all(glm::lessThan(inside.position, glm::vec3(4, 2, 8))));
     EXPECT_TRUE(glm::all(glm::greaterThan(inside.position, glm::vec3(0))));
+}
+
+// Scenes made of quads, for the default camera's choice between framing from outside and standing
+// inside. Each quad is two triangles wound counter-clockwise seen from the side `normal` points to.
+struct QuadScene {
+    Scene scene;
+    void quad(const glm::vec3& corner, const glm::vec3& u, const glm::vec3& v, bool flip = false) {
+        glm::vec3 n = glm::normalize(glm::cross(u, v));
+        const auto base = static_cast<uint32_t>(scene.positions.size());
+        scene.positions.insert(scene.positions.end(), {corner, corner + u, corner + u + v, corner + v});
+        if (flip) n = -n;
+        scene.normals.insert(scene.normals.end(), 4, n);
+        scene.texcoords.insert(scene.texcoords.end(), 4, glm::vec2(0.0f));
+        if (flip) {
+            scene.triangles.push_back({base, base + 2, base + 1});
+            scene.triangles.push_back({base, base + 3, base + 2});
+        } else {
+            scene.triangles.push_back({base, base + 1, base + 2});
+            scene.triangles.push_back({base, base + 2, base + 3});
+        }
+        scene.triangleMaterials.insert(scene.triangleMaterials.end(), 2, 0);
+    }
+    // The six faces of [lo, hi], facing in (a room) or out (a box); `skip` names faces to leave out:
+    // "-x", "+x", "-y", "+y", "-z", "+z".
+    void box(const glm::vec3& lo, const glm::vec3& hi, bool inward, const std::string& skip = "") {
+        const glm::vec3 e = hi - lo;
+        const glm::vec3 x(e.x, 0, 0), y(0, e.y, 0), z(0, 0, e.z);
+        auto face = [&](const char* name, const glm::vec3& corner, const glm::vec3& u, const glm::vec3& v) {
+            if (skip.find(name) == std::string::npos) quad(corner, u, v, inward);  // u x v points out
+        };
+        face("-x", lo, z, y);
+        face("+x", lo + x, y, z);
+        face("-y", lo, x, z);
+        face("+y", lo + y, z, x);
+        face("-z", lo, y, x);
+        face("+z", lo + z, x, y);
+    }
+    Scene& finish() {
+        scene.boundsMin = glm::vec3(std::numeric_limits<float>::max());
+        scene.boundsMax = glm::vec3(std::numeric_limits<float>::lowest());
+        for (const glm::vec3& p : scene.positions) {
+            scene.boundsMin = glm::min(scene.boundsMin, p);
+            scene.boundsMax = glm::max(scene.boundsMax, p);
+        }
+        scene.materials.emplace_back();
+        return scene;
+    }
+};
+
+bool strictlyInside(const glm::vec3& p, const glm::vec3& lo, const glm::vec3& hi) {
+    return glm::all(glm::greaterThan(p, lo)) && glm::all(glm::lessThan(p, hi));
+}
+
+void expectFramedFromOutside(const Scene& s) {
+    const Camera c = defaultCamera(s, 4.0f / 3.0f);
+    EXPECT_FALSE(c.framedInside);
+    EXPECT_FALSE(strictlyInside(c.position, s.boundsMin, s.boundsMax));
+    EXPECT_EQ(c.target, 0.5f * (s.boundsMin + s.boundsMax));
+    EXPECT_FALSE(looksLikeInterior(s));
+}
+
+TEST(SceneCamera, ARoomWithATableAtItsCentreIsSeenFromBesideTheTable) {
+    QuadScene q;
+    q.box(glm::vec3(0), glm::vec3(10, 3, 6), /* inward = */ true);
+    const glm::vec3 tableLo(3, 1, 2), tableHi(7, 2, 4);  // around the centre (5, 1.5, 3)
+    q.box(tableLo, tableHi, /* inward = */ false);
+    const Scene& s = q.finish();
+    const Camera c = defaultCamera(s, 1.0f);
+    EXPECT_TRUE(c.framedInside);
+    EXPECT_TRUE(strictlyInside(c.position, s.boundsMin, s.boundsMax));
+    EXPECT_FALSE(strictlyInside(c.position, tableLo, tableHi));
+    EXPECT_FLOAT_EQ(c.position.x, 7.5f) << "halfway to the +x end of the long axis";
+    EXPECT_LT(c.target.x, 1.0f) << "looking at the far end";
+    EXPECT_FLOAT_EQ(c.target.y, c.position.y);
+}
+
+TEST(SceneCamera, AnOpenBoardOfPanelsFacingForwardIsFramedFromOutside) {
+    // Nine panels at z = 0 facing +z and a shelf under them reaching to z = 1: the centre of the box
+    // lies in front of the panels, which face it (what the old inward-normal test took for a room).
+    QuadScene q;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) q.quad(glm::vec3(1.1f * i, 1.1f * j, 0), {1, 0, 0}, {0, 1, 0});
+    q.quad(glm::vec3(0, -0.1f, 0), {0, 0, 1}, {3.2f, 0, 0});  // the shelf, facing +y
+    expectFramedFromOutside(q.finish());
+}
+
+TEST(SceneCamera, AStageSetIsFramedFromOutsideAndARoomWithAWallMissingFromInside) {
+    // Floor, back and side walls, open at the front and the top: rays from its centre meet surfaces
+    // facing it in most directions (khronos/EmissiveStrengthTest's backdrop), but the front view shows
+    // the inside, as a viewer would.
+    QuadScene stage;
+    stage.box(glm::vec3(-8, -2, -2), glm::vec3(8, 4, 2), /* inward = */ true, "+y +z");
+    expectFramedFromOutside(stage.finish());
+    // A room without its -x wall (as ../shared/scenes/sampleroom): from the front one sees the backs of
+    // its walls, so the camera stands inside.
+    QuadScene room;
+    room.box(glm::vec3(-7.5f, 0, -7.5f), glm::vec3(7.5f, 7.5f, 7.5f), /* inward = */ true, "-x");
+    const Scene& s = room.finish();
+    const Camera c = defaultCamera(s, 1.0f);
+    EXPECT_TRUE(c.framedInside);
+    EXPECT_TRUE(strictlyInside(c.position, s.boundsMin, s.boundsMax));
+}
+
+TEST(SceneCamera, ARoomOpenTowardsTheDefaultViewIsFramedThroughItsOpening) {
+    QuadScene room;
+    room.box(glm::vec3(0), glm::vec3(4, 3, 4), /* inward = */ true, "+z");
+    expectFramedFromOutside(room.finish());
 }
 
 GltfBuilder sceneWithCameras() {
