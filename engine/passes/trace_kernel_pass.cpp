@@ -32,7 +32,8 @@ uint32_t traceGroupStatsCount(const Context& ctx, uint32_t rayCount) {
 }
 
 TraceKernelPass::TraceKernelPass(const Context& ctx, const std::string& shader, uint32_t resultBytes,
-                                 const TracePassOptions& options)
+                                 const TracePassOptions& options,
+                                 const std::vector<VkDescriptorSetLayout>& extraSetLayouts)
     : layoutSet_(ctx, traceGeometryBindings(), shader + "/layout"),
       rayLayoutSet_(ctx, traceRayBindings(), shader + "/ray-layout"),
       options_(options),
@@ -69,16 +70,18 @@ TraceKernelPass::TraceKernelPass(const Context& ctx, const std::string& shader, 
             " entries does not fit the device's " + std::to_string(ctx.info().maxComputeSharedMemoryBytes) +
             " bytes of shared memory even with workgroups of " + std::to_string(workgroup));
     options_.workgroupSize = workgroup;
+    std::vector<VkDescriptorSetLayout> setLayouts = {layoutSet_.layout(), rayLayoutSet_.layout()};
+    setLayouts.insert(setLayouts.end(), extraSetLayouts.begin(), extraSetLayouts.end());
     pipeline_ = ComputePipeline(ctx, PipelineDesc{shader,
                                                   workgroup,
                                                   sizeof(gpu::TracePush),
                                                   {memoryEntries, options.statistics ? 1u : 0u, options.loop,
                                                    std::max(packetRegisters, 1u)},
-                                                  {layoutSet_.layout(), rayLayoutSet_.layout()}});
+                                                  setLayouts});
 }
 
-void TraceKernelPass::record(CommandRecorder& rec, const TraceGeometryView& geometry,
-                             const TraceLaunch& launch, const char* scopeName) const {
+gpu::TracePush TraceKernelPass::makePush(CommandRecorder& rec, const TraceGeometryView& geometry,
+                                        const TraceLaunch& launch) const {
     if (geometry.set == VK_NULL_HANDLE) throw std::logic_error(shader_ + ": no geometry");
     if (geometry.stackEntries > options_.stackEntries)
         throw std::logic_error(shader_ + ": the tree needs " + std::to_string(geometry.stackEntries) +
@@ -111,15 +114,42 @@ void TraceKernelPass::record(CommandRecorder& rec, const TraceGeometryView& geom
     }
     push.rayCount = launch.rayCount;
     push.rootIndex = geometry.rootIndex;
-    uint64_t groups = (n + pipeline_.workgroupSize() - 1) / pipeline_.workgroupSize();
-    push.groupStride = interleavedGroupStride(groups);
-    push.groupCount = static_cast<uint32_t>(groups);
-    auto scope = rec.scope(scopeName);
+    return push;
+}
+
+void TraceKernelPass::bindAll(CommandRecorder& rec, const TraceGeometryView& geometry, const TraceLaunch& launch,
+                              std::span<const VkDescriptorSet> extraSets) const {
     rec.bind(pipeline_);
     rec.bindSet(geometry.set);
     rec.bindSet(launch.rays->set(), gpu::kTraceSetRays);
+    for (size_t i = 0; i < extraSets.size(); ++i)
+        rec.bindSet(extraSets[i], gpu::kTraceSetRays + 1 + static_cast<uint32_t>(i));
+}
+
+void TraceKernelPass::record(CommandRecorder& rec, const TraceGeometryView& geometry,
+                             const TraceLaunch& launch, const char* scopeName,
+                             std::span<const VkDescriptorSet> extraSets) const {
+    gpu::TracePush push = makePush(rec, geometry, launch);
+    uint64_t groups = (uint64_t{launch.rayCount} + pipeline_.workgroupSize() - 1) / pipeline_.workgroupSize();
+    push.groupStride = interleavedGroupStride(groups);
+    push.groupCount = static_cast<uint32_t>(groups);
+    auto scope = rec.scope(scopeName);
+    bindAll(rec, geometry, launch, extraSets);
     rec.push(push);
     rec.dispatchGroups(groups);
+}
+
+void TraceKernelPass::recordIndirect(CommandRecorder& rec, const TraceGeometryView& geometry,
+                                     const TraceLaunch& launch, const Buffer& args, VkDeviceSize argsOffset,
+                                     VkDeviceAddress groupOrder, const char* scopeName,
+                                     std::span<const VkDescriptorSet> extraSets) const {
+    if (groupOrder == 0) throw std::logic_error(shader_ + ": an indirect trace needs its group order");
+    gpu::TracePush push = makePush(rec, geometry, launch);
+    push.groupOrder = groupOrder;
+    auto scope = rec.scope(scopeName);
+    bindAll(rec, geometry, launch, extraSets);
+    rec.push(push);
+    rec.dispatchIndirect(args, argsOffset);
 }
 
 }  // namespace rt

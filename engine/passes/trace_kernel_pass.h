@@ -4,6 +4,7 @@
 #include <vulkan/vulkan.h>
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -66,16 +67,32 @@ uint32_t traceGroupStatsCount(const Context& ctx, uint32_t rayCount);
 
 class TraceKernelPass {
 public:
-    // `shader`: "trace/trace_closest" or "trace/trace_any"; `resultBytes`: bytes per ray of the output.
+    // `shader`: "trace/trace_closest", "trace/trace_any" or a kernel built on lib/traverse.glsl the same
+    // way (the path tracer's); `resultBytes`: bytes per ray of the output. `extraSetLayouts` are the
+    // layouts of sets 2, 3, ... that such a kernel also reads.
     TraceKernelPass(const Context& ctx, const std::string& shader, uint32_t resultBytes,
-                    const TracePassOptions& options);
-    // One timing scope `scopeName` and one dispatch.
+                    const TracePassOptions& options,
+                    const std::vector<VkDescriptorSetLayout>& extraSetLayouts = {});
+    // One timing scope `scopeName` and one dispatch of launch.rayCount threads. `extraSets` are bound
+    // at sets 2, 3, ...
     void record(CommandRecorder& rec, const TraceGeometryView& geometry, const TraceLaunch& launch,
-                const char* scopeName) const;
+                const char* scopeName, std::span<const VkDescriptorSet> extraSets = {}) const;
+    // The same with the dispatch size and the interleaved group order computed on the GPU: a
+    // VkDispatchIndirectCommand at `args` + `argsOffset` (x * y groups of workgroupSize() threads) and
+    // the uvec2 (groupStride, groupCount) at `groupOrder`. launch.rayCount is the capacity the buffers
+    // are checked against; launch.deviceRayCount the rays actually traced.
+    void recordIndirect(CommandRecorder& rec, const TraceGeometryView& geometry, const TraceLaunch& launch,
+                        const Buffer& args, VkDeviceSize argsOffset, VkDeviceAddress groupOrder,
+                        const char* scopeName, std::span<const VkDescriptorSet> extraSets = {}) const;
     const TracePassOptions& options() const { return options_; }
     uint32_t workgroupSize() const { return pipeline_.workgroupSize(); }
 
 private:
+    gpu::TracePush makePush(CommandRecorder& rec, const TraceGeometryView& geometry,
+                            const TraceLaunch& launch) const;
+    void bindAll(CommandRecorder& rec, const TraceGeometryView& geometry, const TraceLaunch& launch,
+                 std::span<const VkDescriptorSet> extraSets) const;
+
     BindingSet layoutSet_;  // owns the set layout the pipeline is built with (sets are compatible by layout)
     BindingSet rayLayoutSet_;  // the same for set 1, a RayBuffer's
     ComputePipeline pipeline_;

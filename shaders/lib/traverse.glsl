@@ -426,10 +426,18 @@ Ray traceLoadRay(uint i) {
     return Ray(uintBitsToFloat(texelFetch(traceRays, texel)), uintBitsToFloat(texelFetch(traceRays, texel + 1)));
 }
 
-// The ray this invocation traces: its work-group's block in the interleaved order of TracePush.
-uint traceRayIndex(TracePush p) {
-    return interleavedGroupIndex(p.groupStride, p.groupCount) * kWorkgroupSize + gl_LocalInvocationIndex;
+// TracePush's interleaved work-group order, from the push constants or (indirect dispatches) the GPU.
+uint traceGroupIndex(TracePush p) {
+    uvec2 order = uvec2(p.groupStride, p.groupCount);
+    if (p.groupOrder != 0) {
+        UintArray words = UintArray(p.groupOrder);
+        order = uvec2(words.v[0], words.v[1]);
+    }
+    return interleavedGroupIndex(order.x, order.y);
 }
+
+// The ray this invocation traces: its work-group's block in the interleaved order of TracePush.
+uint traceRayIndex(TracePush p) { return traceGroupIndex(p) * kWorkgroupSize + gl_LocalInvocationIndex; }
 
 // Statistics epilogue, in uniform control flow (every lane of the subgroup, traced or not): sums the
 // counters over the subgroup and writes its TraceGroupStats (indexed by ray index / subgroup size), for
@@ -439,7 +447,7 @@ void traceWriteGroupStats(TraceCounters c, TracePush p) {
     uint64_t groupStats = p.groupStats;
     uint rayCapacity = p.rayCount;
     uvec4 sums = subgroupAdd(uvec4(c.nodeIterations, c.nodeActiveLanes, c.leafIterations, c.leafActiveLanes));
-    uint subgroup = interleavedGroupIndex(p.groupStride, p.groupCount) * (kWorkgroupSize / gl_SubgroupSize) +
+    uint subgroup = traceGroupIndex(p) * (kWorkgroupSize / gl_SubgroupSize) +
                     gl_SubgroupID;
     if (subgroupElect() && subgroup * gl_SubgroupSize < rayCapacity)
         TraceGroupStatsArray(groupStats).v[subgroup] = TraceGroupStats(sums.x, sums.y, sums.z, sums.w);

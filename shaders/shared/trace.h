@@ -64,6 +64,9 @@ struct TracePush {
     // work-groups, and rays in image order make some runs far busier than others).
     uint groupStride;
     uint groupCount;
+    // 0, or a uvec2 (groupStride, groupCount) on the GPU that replaces the two above: an indirect dispatch
+    // whose size the GPU computed (the path tracer's queues, shaders/pt/pt_queue_args.comp).
+    RtDeviceAddress groupOrder;
 };
 
 struct TraceRayStats {
@@ -94,7 +97,7 @@ struct TraceGatherPush {
 RT_GPU_END
 
 #ifdef __cplusplus
-static_assert(sizeof(rt::gpu::TracePush) == 56);
+static_assert(sizeof(rt::gpu::TracePush) == 64);
 static_assert(sizeof(rt::gpu::TraceRayStats) == 16);
 static_assert(sizeof(rt::gpu::TraceGroupStats) == 16);
 static_assert(sizeof(rt::gpu::TraceGatherPush) == 32);
