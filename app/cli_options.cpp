@@ -13,11 +13,13 @@
 namespace rt {
 
 std::string checkEnvOption(const std::string& value) {
+    if (value == "none") return "";
     if (value.size() > 4 && value.substr(value.size() - 4) == ".exr") {
         std::error_code ec;
         return std::filesystem::is_regular_file(value, ec) ? "" : "the environment map " + value + " does not exist";
     }
-    return parseRgb(value) ? "" : "'" + value + "' is neither R,G,B (three non-negative numbers) nor an .exr file";
+    return parseRgb(value) ? ""
+                           : "'" + value + "' is neither R,G,B (three non-negative numbers), none, nor an .exr file";
 }
 
 std::optional<std::array<float, 3>> parseRgb(const std::string& value) {
@@ -60,6 +62,10 @@ std::vector<std::pair<std::string, std::string>> CliOptions::describe() const {
         {"height", std::to_string(height)},
         {"spp", std::to_string(samplesPerPixel)},
         {"seed", std::to_string(seed)},
+        {"renderer", renderer},
+        {"max_depth", std::to_string(maxDepth)},
+        {"nee", noNee ? "off" : "on"},
+        {"batch_paths", batchPaths == 0 ? "auto" : std::to_string(batchPaths)},
         {"bvh", bvhBuilder},
         {"morton_bits", mortonBits},
         {"centroid", centroid},
@@ -109,8 +115,8 @@ CliParseResult parseCommandLine(int argc, char** argv, CliOptions& o) {
     vec3Option("--up", o.up, "Camera up direction");
     app.add_option("--fov", o.fovDegrees, "Vertical field of view in degrees")->group(scene)->check(CLI::Range(1.0f, 179.0f));
     app.add_option("--env", o.env,
-                   "Environment light: R,G,B constant radiance or an equirectangular .exr (default: the scene's "
-                   "lights; a scene without any gets constant white)")
+                   "Environment light: R,G,B constant radiance, an equirectangular .exr, or none (black) "
+                   "(default: the scene's lights; a scene they light too weakly gets constant white)")
         ->group(scene);
     app.add_flag("!--no-scene-stats", o.sceneStats, "Do not print the scene statistics after loading")->group(scene);
 
@@ -118,6 +124,19 @@ CliParseResult parseCommandLine(int argc, char** argv, CliOptions& o) {
     app.add_option("--height", o.height, "Image height in pixels")->group(rendering)->check(CLI::Range(1u, 16384u));
     app.add_option("--spp", o.samplesPerPixel, "Samples per pixel")->group(rendering)->check(CLI::Range(1u, 65536u));
     app.add_option("--seed", o.seed, "Random seed; the same seed gives the same image")->group(rendering);
+    app.add_option("--max-depth", o.maxDepth, "Bounces per path (0 = only what the camera sees emitting)")
+        ->group(rendering)
+        ->check(CLI::Range(0u, 64u));
+    app.add_flag("--no-nee", o.noNee, "No light sampling (next-event estimation): BSDF sampling only")
+        ->group(rendering);
+    app.add_option("--renderer", o.renderer,
+                   "pt (the wavefront path tracer) or preview (a diagnostic: base colour under an eye light)")
+        ->group(rendering)
+        ->check(CLI::IsMember({"pt", "preview"}));
+    app.add_option("--batch-paths", o.batchPaths,
+                   "Paths in flight per batch (0 = as many as the device allows); the image does not depend on it")
+        ->group(rendering)
+        ->check(CLI::Range(uint64_t{0}, uint64_t{1} << 31));
 
     app.add_option("--bvh", o.bvhBuilder,
                    "BVH builder: karras (Karras 2012's tree in one bottom-up pass, Apetrei 2014), karras-top-down "

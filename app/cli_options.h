@@ -28,6 +28,10 @@ struct CliOptions {
     std::string centroid = "bbox";
     std::string mortonLattice = "cube";
     uint32_t maxLeafSize = 1;
+    std::string renderer = "pt";  // "pt" (the path tracer) or "preview" (eye-light diagnostic)
+    uint32_t maxDepth = 8;
+    bool noNee = false;
+    uint64_t batchPaths = 0;  // 0 = the device's batch size
     // Output
     std::string outputPath = "out.exr";
     bool halfFloat = false;

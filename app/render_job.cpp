@@ -6,7 +6,9 @@
 
 #include "app/version.h"
 #include "engine/passes/test_pattern_pass.h"
+#include "app/progress_bar.h"
 #include "engine/render/preview_renderer.h"
+#include "engine/render/wavefront_renderer.h"
 #include "engine/render/scene_fit.h"
 #include "engine/scene/gltf_loader.h"
 #include "engine/scene/scene_stats.h"
@@ -88,7 +90,9 @@ scene::LoadOptions sceneLoadOptions(const CliOptions& options) {
     load.lookAt = toVec3(options.lookAt);
     load.up = toVec3(options.up);
     load.fovDegrees = options.fovDegrees;
-    if (!options.env.empty()) {
+    if (options.env == "none") {
+        load.envNone = true;
+    } else if (!options.env.empty()) {
         if (auto rgb = parseRgb(options.env)) {
             load.envColor = glm::vec3((*rgb)[0], (*rgb)[1], (*rgb)[2]);
         } else {
@@ -103,18 +107,17 @@ std::string scenePathFor(const CliOptions& options) {
     return options.scenePath.empty() ? std::string(RT_DEFAULT_SCENE) : options.scenePath;
 }
 
-RenderResult runRenderJob(const Context& ctx, const CliOptions& options) {
-    if (options.testPattern) return runTestPattern(ctx, options);
-    RenderResult result;
-    auto loadStart = std::chrono::steady_clock::now();
-    scene::Scene scene = scene::loadScene(scenePathFor(options), sceneLoadOptions(options));
-    result.times.add("scene/load", msSince(loadStart), "host");
-    for (const std::string& warning : scene.warnings) std::fprintf(stderr, "warning: %s\n", warning.c_str());
+namespace {
+
+void checkFrameFits(const Context& ctx, const scene::Scene& scene, const CliOptions& options, uint64_t frameBytes) {
+    if (std::string problem = sceneFitProblem(scene, frameBytes, ctx.info()); !problem.empty())
+        throw std::runtime_error(problem);
+}
+
+RenderResult runPreview(const Context& ctx, const CliOptions& options, scene::Scene& scene, RenderResult result) {
     if (scene.environment.equirectMap)
         std::fprintf(stderr, "warning: --env %s: the preview renderer uses a constant environment; the map is "
-                             "not sampled yet\n", scene.environment.equirectMap->string().c_str());
-    if (options.sceneStats && !options.quiet) std::printf("%s\n", scene::formatLoadStats(scene).c_str());
-
+                             "not sampled\n", scene.environment.equirectMap->string().c_str());
     const uint64_t pixels = static_cast<uint64_t>(options.width) * options.height;
     if (pixels > PreviewRenderer::maxPixels(ctx))
         throw std::runtime_error(
@@ -123,9 +126,7 @@ RenderResult runRenderJob(const Context& ctx, const CliOptions& options) {
             std::to_string(PreviewRenderer::maxPixels(ctx)) + " that " + ctx.info().name +
             " can trace in one batch (maxTexelBufferElements " +
             std::to_string(ctx.info().maxTexelBufferElements) + "); render a smaller image");
-    uint64_t frameBytes = pixels * 64;  // rays, hits, image
-    if (std::string problem = sceneFitProblem(scene, frameBytes, ctx.info()); !problem.empty())
-        throw std::runtime_error(problem);
+    checkFrameFits(ctx, scene, options, pixels * 64);  // rays, hits, image
 
     BuildOptions bvhOptions = buildOptionsFrom(options);
     PreviewRenderer renderer(ctx, bvhOptions);
@@ -151,6 +152,125 @@ RenderResult runRenderJob(const Context& ctx, const CliOptions& options) {
         {"frame/primary_rays", static_cast<double>(options.width) * options.height * options.samplesPerPixel},
     };
     return result;
+}
+
+
+RenderResult runPathTracer(const Context& ctx, const CliOptions& options, scene::Scene& scene, RenderResult result) {
+    RgbaImage environmentMap;
+    if (scene.environment.equirectMap) {
+        auto start = std::chrono::steady_clock::now();
+        environmentMap = readExr(*scene.environment.equirectMap);
+        result.times.add("scene/environment", msSince(start), "host");
+    }
+    PathTracerSettings settings;
+    settings.width = options.width;
+    settings.height = options.height;
+    settings.samplesPerPixel = options.samplesPerPixel;
+    settings.seed = options.seed;
+    settings.maxDepth = options.maxDepth;
+    settings.nextEventEstimation = !options.noNee;
+    settings.aovs = !options.aovs.empty();
+    settings.batchPaths = options.batchPaths;
+    const uint64_t batch = WavefrontRenderer::batchPathsFor(ctx, settings);
+    const uint64_t pixels = uint64_t{options.width} * options.height;
+    checkFrameFits(ctx, scene, options, batch * WavefrontRenderer::bytesPerPath() + pixels * 16 * 6);
+
+    WavefrontRenderer renderer(ctx, buildOptionsFrom(options));
+    if (!options.noWarmup) {
+        const double pipelinesBefore = ctx.pipelineCreateMs();
+        auto start = std::chrono::steady_clock::now();
+        PathTracerSettings warmup = settings;
+        warmup.width = warmup.height = 8;
+        warmup.samplesPerPixel = 1;
+        warmup.batchPaths = 0;
+        renderer.render(scene, environmentMap, warmup, nullptr, nullptr);
+        result.times.add("setup/first-use", firstUseMs(ctx, start, pipelinesBefore), "host");
+    }
+    result.times.add("setup/pipelines", ctx.pipelineCreateMs(), "host");
+
+    GpuProfiler profiler(ctx);
+    PathTracerStats stats;
+    const uint64_t totalPaths = pixels * options.samplesPerPixel;
+    ProgressBar bar(totalPaths, ProgressBar::wanted(options.quiet), "samples");
+    const auto renderStart = std::chrono::steady_clock::now();
+    PathTracerOutput out = renderer.render(
+        scene, environmentMap, settings, &profiler, &result.times, &stats,
+        [&](uint64_t done, uint64_t, uint64_t rays) { bar.update(done, rays, msSince(renderStart) / 1000.0); });
+    bar.finish();
+
+    for (uint32_t b = 0; b < stats.extensionRays.size(); ++b) {
+        const std::string bounce = "pt/bounce" + std::to_string(b);
+        result.times.addRays(bounce + "/extend", stats.extensionRays[b]);
+        result.times.addRays(bounce + "/shadow", stats.shadowRays[b]);
+    }
+    result.times.addTotalsOver("pt/bounce", "pt/total");
+    if (stats.nonFiniteSamples > 0)
+        std::fprintf(stderr, "warning: %llu samples had a NaN or infinite radiance and were left out of the image\n",
+                     static_cast<unsigned long long>(stats.nonFiniteSamples));
+    if (stats.truncatedRays > 0)
+        std::fprintf(stderr, "warning: %llu rays ended their traversal unfinished (the device's loop limit); "
+                             "their hits may be missing\n", static_cast<unsigned long long>(stats.truncatedRays));
+
+    result.image = std::move(out.beauty);
+    for (const std::string& aov : options.aovs) {
+        if (aov == "albedo") result.layers.push_back({"albedo", {"R", "G", "B"}, out.albedo});
+        if (aov == "normal") result.layers.push_back({"normal", {"X", "Y", "Z"}, out.normal});
+        if (aov == "depth") result.layers.push_back({"depth", {"Z"}, out.depth});
+    }
+    const uint64_t rays = stats.raysTraced();
+    result.extraMetadata = {
+        {"renderer", "wavefront path tracer"},
+        {"spp", std::to_string(options.samplesPerPixel)},
+        {"max_depth", std::to_string(options.maxDepth)},
+        {"seed", std::to_string(options.seed)},
+        {"nee", options.noNee ? "off" : "on"},
+        {"batch_paths", std::to_string(stats.batchPaths)},
+        {"render_ms", std::to_string(stats.renderMs)},
+        {"rays_traced", std::to_string(rays)},
+        {"non_finite_samples", std::to_string(stats.nonFiniteSamples)},
+        {"environment", scene.environment.decision},
+    };
+    result.counters = {
+        {"scene/triangles", static_cast<double>(scene.triangles.size())},
+        {"scene/lights", static_cast<double>(stats.lightCount)},
+        {"bvh/nodes", static_cast<double>(stats.bvhNodes)},
+        {"bvh/bytes", static_cast<double>(stats.bvhBytes)},
+        {"bvh/build_peak_bytes", static_cast<double>(stats.buildBytes)},
+        {"bvh/height", static_cast<double>(stats.bvhHeight)},
+        {"trace/stack_entries", static_cast<double>(stats.traversalStack)},
+        {"pt/batch_paths", static_cast<double>(stats.batchPaths)},
+        {"pt/batches", static_cast<double>(stats.batches)},
+        {"pt/frame_bytes", static_cast<double>(stats.frameBytes)},
+        {"pt/rays", static_cast<double>(rays)},
+        {"pt/render_ms", stats.renderMs},
+        {"pt/mrays_per_s", stats.renderMs > 0 ? static_cast<double>(rays) / (stats.renderMs * 1e3) : 0.0},
+        {"pt/samples_per_s", stats.renderMs > 0 ? static_cast<double>(totalPaths) / (stats.renderMs / 1e3) : 0.0},
+        {"pt/non_finite_samples", static_cast<double>(stats.nonFiniteSamples)},
+        {"pt/truncated_rays", static_cast<double>(stats.truncatedRays)},
+    };
+    for (uint32_t b = 0; b < stats.extensionRays.size(); ++b) {
+        result.counters.emplace_back("pt/bounce" + std::to_string(b) + "/extension_rays",
+                                     static_cast<double>(stats.extensionRays[b]));
+        result.counters.emplace_back("pt/bounce" + std::to_string(b) + "/shadow_rays",
+                                     static_cast<double>(stats.shadowRays[b]));
+    }
+    return result;
+}
+
+}  // namespace
+
+RenderResult runRenderJob(const Context& ctx, const CliOptions& options) {
+    if (options.testPattern) return runTestPattern(ctx, options);
+    RenderResult result;
+    auto loadStart = std::chrono::steady_clock::now();
+    scene::Scene scene = scene::loadScene(scenePathFor(options), sceneLoadOptions(options));
+    result.times.add("scene/load", msSince(loadStart), "host");
+    for (const std::string& warning : scene.warnings) std::fprintf(stderr, "warning: %s\n", warning.c_str());
+    if (options.sceneStats && !options.quiet) std::printf("%s\n", scene::formatLoadStats(scene).c_str());
+    if (!options.quiet && !scene.environment.decision.empty())
+        std::printf("environment: %s\n", scene.environment.decision.c_str());
+    if (options.renderer == "preview") return runPreview(ctx, options, scene, std::move(result));
+    return runPathTracer(ctx, options, scene, std::move(result));
 }
 
 void printDeviceList() {

@@ -21,10 +21,11 @@ struct RenderResult {
                                 // "spp" is written as the EXR attribute rendertool/render/spp
 };
 
-// Runs the job on `ctx`: the scene (default: the built-in Cornell box) through the preview renderer (GPU
-// BVH build, primary rays, eye-light shading), or the analytic test image with --test-pattern. With
-// warm-up on, a tiny unmeasured run first lets the driver compile every shader (lavapipe compiles at
-// first dispatch), and that cost is reported as the host stage setup/first-use.
+// Runs the job on `ctx`: the scene (default: the built-in Cornell box) through the wavefront path tracer
+// (GPU BVH build, then batches of paths: engine/render/wavefront_renderer.h), the preview renderer
+// (--renderer preview: primary rays and eye-light shading, a diagnostic) or the analytic test image
+// (--test-pattern). With warm-up on, a tiny unmeasured run first lets the driver compile every shader
+// (lavapipe compiles at first dispatch), and that cost is reported as the host stage setup/first-use.
 RenderResult runRenderJob(const Context& ctx, const CliOptions& options);
 
 void printDeviceList();

@@ -17,6 +17,7 @@ file(GLOB RT_ENGINE_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/passes/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/bvh/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/trace/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/shading/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/raysort/*.cpp)
 add_library(rt_engine STATIC ${RT_ENGINE_SOURCES})

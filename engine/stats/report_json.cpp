@@ -17,6 +17,10 @@ nlohmann::json stageTimesToJson(const StageTimes& times) {
                           {"mean_ms", s.meanMs()},
                           {"min_ms", std::isfinite(s.minMs) ? s.minMs : 0.0},
                           {"max_ms", s.maxMs}});
+        if (s.rays > 0) {
+            stages.back()["rays"] = s.rays;
+            stages.back()["mrays_per_s"] = s.mraysPerSecond();
+        }
     }
     return stages;
 }

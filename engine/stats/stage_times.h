@@ -16,7 +16,9 @@ struct StageStat {
     double totalMs = 0;
     double minMs = std::numeric_limits<double>::infinity();
     double maxMs = 0;
+    uint64_t rays = 0;        // rays the stage traced (trace stages), for its Mrays/s; 0 = not a trace stage
     double meanMs() const { return count ? totalMs / static_cast<double>(count) : 0; }
+    double mraysPerSecond() const { return rays && totalMs > 0 ? static_cast<double>(rays) / (totalMs * 1e3) : 0; }
 };
 
 class StageTimes {
@@ -25,6 +27,12 @@ public:
     void merge(const StageTimes& other);
     const std::vector<StageStat>& stages() const { return stages_; }
     const StageStat* find(const std::string& name) const;
+    // Adds `rays` to the stage's ray count (the stage must exist; otherwise nothing happens).
+    void addRays(const std::string& name, uint64_t rays, const std::string& source = "gpu");
+    // Appends, under `totalPrefix`, one stage per stage name that occurs below several `levelPrefix`N
+    // scopes (e.g. pt/bounce0/extend, pt/bounce1/extend -> pt/total/extend): the sums of their counts,
+    // times and rays, with min and max over all of them. Returns the number of stages added.
+    size_t addTotalsOver(const std::string& levelPrefix, const std::string& totalPrefix);
     // Sum of the top-level scopes of one source: the denominator of each stage's share.
     double topLevelTotalMs(const std::string& source = "gpu") const;
     bool empty() const { return stages_.empty(); }

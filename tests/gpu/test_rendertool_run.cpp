@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -35,7 +36,7 @@ TEST(RendertoolRun, RendersTheDefaultJobWithMetadataAndTimings) {
                                                        " --timings-json " + json.string());
     ASSERT_EQ(r.exitCode, 0) << r.output;
     EXPECT_EQ(r.output.find("validation:"), std::string::npos) << r.output;
-    EXPECT_NE(r.output.find("frame/"), std::string::npos) << "stage table printed:\n" << r.output;
+    EXPECT_NE(r.output.find("pt/bounce0/extend"), std::string::npos) << "stage table printed:\n" << r.output;
 
     ExrMetadata meta;
     RgbaImage image = readExr(exr, &meta);
@@ -57,12 +58,19 @@ TEST(RendertoolRun, RendersTheDefaultJobWithMetadataAndTimings) {
         sawPipelines |= stage["name"] == "setup/pipelines";
     }
     EXPECT_TRUE(sawGpuStage && sawPipelines) << report.dump(1);
-    // The default job is the Cornell box through the GPU BVH build: every build stage is in the report.
+    // The default job is the Cornell box through the GPU BVH build and the path tracer: every build stage
+    // and every wavefront stage is in the report, per bounce and in total.
     std::set<std::string> names;
     for (const auto& stage : report["stages"]) names.insert(stage["name"].get<std::string>());
     for (const char* stage : {"bvh/bounds", "bvh/morton", "bvh/sort", "bvh/hierarchy", "bvh/layout", "bvh/boxes",
-                              "frame/camera_rays", "frame/trace/closest", "frame/shade", "setup/first-use"})
+                              "pt/generate", "pt/bounce0/extend", "pt/bounce0/shade", "pt/bounce0/shadow",
+                              "pt/bounce2/extend", "pt/accumulate", "pt/resolve", "pt/total/extend",
+                              "pt/total/shade", "pt/total/shadow", "setup/first-use"})
         EXPECT_TRUE(names.count(stage)) << stage << " missing from\n" << report.dump(1);
+    // Trace stages carry their rays: the camera rays are one per pixel sample.
+    for (const auto& stage : report["stages"])
+        if (stage["name"] == "pt/bounce0/extend") EXPECT_EQ(stage["rays"].get<double>(), 40.0 * 24 * 2);
+    EXPECT_EQ(report["counters"]["pt/bounce0/extension_rays"].get<double>(), 40.0 * 24 * 2);
     EXPECT_EQ(report["counters"]["scene/triangles"].get<double>(), 32.0);
     // The pipeline cache landed in the user cache directory, keyed by device and driver.
     bool cacheFile = false;
@@ -83,6 +91,26 @@ TEST(RendertoolRun, SameSeedGivesTheSameImage) {
     ASSERT_EQ(run("", common + "--seed 6 -o " + (dir / "c.exr").string()).exitCode, 0);
     EXPECT_EQ(readExr(dir / "a.exr").rgba, readExr(dir / "b.exr").rgba);
     EXPECT_NE(readExr(dir / "a.exr").rgba, readExr(dir / "c.exr").rgba);
+    std::filesystem::remove_all(dir);
+}
+
+// A frame in many batches (--batch-paths) is the same frame: every path's random numbers are keyed by its
+// pixel and sample, so only the order of the film's float sums changes. The stage table counts the batches.
+TEST(RendertoolRun, BatchingAFrameDifferentlyKeepsItsPixels) {
+    auto dir = tempDir("batches");
+    std::string common = "-q --no-pipeline-cache --width 16 --height 16 --spp 3 ";
+    ASSERT_EQ(run("", common + "-o " + (dir / "a.exr").string()).exitCode, 0);
+    auto r = run("", common + "--batch-paths 100 --timings-json " + (dir / "t.json").string() + " -o " +
+                         (dir / "b.exr").string());
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    RgbaImage a = readExr(dir / "a.exr"), b = readExr(dir / "b.exr");
+    ASSERT_EQ(a.rgba.size(), b.rgba.size());
+    for (size_t i = 0; i < a.rgba.size(); ++i)
+        ASSERT_NEAR(a.rgba[i], b.rgba[i], 1e-5f * (1.0f + std::abs(a.rgba[i]))) << "value " << i;
+    std::ifstream json(dir / "t.json");
+    auto report = nlohmann::json::parse(json);
+    EXPECT_EQ(report["counters"]["pt/batches"].get<double>(), 8.0);  // ceil(16 * 16 * 3 / 100)
+    EXPECT_EQ(report["counters"]["pt/batch_paths"].get<double>(), 100.0);
     std::filesystem::remove_all(dir);
 }
 
@@ -113,11 +141,12 @@ TEST(RendertoolRun, TestPatternAndEveryBuilderRender) {
     std::filesystem::remove_all(dir);
 }
 
-// 16384 x 16384 is more primary rays than one batch's texel view holds on lavapipe (2^27 texels, two per
-// ray): refused with the limit and what to do, before any device memory is asked for.
-TEST(RendertoolRun, AFrameAboveTheBatchLimitIsRefusedWithTheLimit) {
+// The preview renderer traces a whole frame at once: 16384 x 16384 is more primary rays than one texel
+// view holds on lavapipe (2^27 texels, two per ray), refused with the limit and what to do, before any
+// device memory is asked for. (The path tracer renders any size in batches.)
+TEST(RendertoolRun, APreviewFrameAboveTheBatchLimitIsRefusedWithTheLimit) {
     auto dir = tempDir("bigframe");
-    auto r = run("", "-q --width 16384 --height 16384 -o " + (dir / "x.exr").string());
+    auto r = run("", "-q --renderer preview --width 16384 --height 16384 -o " + (dir / "x.exr").string());
     EXPECT_EQ(r.exitCode, 1) << r.output;
     EXPECT_NE(r.output.find("maxTexelBufferElements"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("render a smaller image"), std::string::npos) << r.output;

@@ -1,0 +1,447 @@
+#include "engine/render/wavefront_renderer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstddef>
+#include <cstdio>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include "engine/bvh/gpu_scene_geometry.h"
+#include "engine/bvh/lbvh_builder.h"
+#include "engine/passes/pt_accumulate_pass.h"
+#include "engine/passes/pt_generate_pass.h"
+#include "engine/passes/pt_kernel.h"
+#include "engine/passes/pt_queue_args_pass.h"
+#include "engine/passes/pt_resolve_pass.h"
+#include "engine/passes/pt_shade_pass.h"
+#include "engine/passes/pt_trace_passes.h"
+#include "engine/passes/trace_gather_pass.h"
+#include "engine/render/interrupted.h"
+#include "engine/render/ray_reorder.h"
+#include "engine/scene/scene.h"
+#include "engine/shading/pt_scene_data.h"
+#include "engine/stats/stage_times.h"
+#include "engine/trace/ray_buffer.h"
+#include "engine/trace/trace_geometry.h"
+#include "engine/vk/buffer.h"
+#include "engine/vk/command_recorder.h"
+#include "engine/vk/context.h"
+#include "shaders/shared/bvh_build.h"
+#include "shaders/shared/pt.h"
+
+namespace rt {
+namespace {
+
+double msSince(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+// Paths in flight per batch unless the device or the frame asks for fewer: large enough that lavapipe's
+// worker threads and a GPU's cores stay busy through the late bounces, when most paths have ended.
+// On lavapipe a batch of 2^18 paths of the Cornell box takes a few seconds, which bounds how long a Ctrl-C
+// waits; larger batches gained nothing measurable there.
+constexpr uint64_t kDefaultBatchPathsCpu = uint64_t{1} << 18;
+constexpr uint64_t kDefaultBatchPathsGpu = uint64_t{1} << 21;
+// pt_accumulate loops over a pixel's paths in the batch; this bound keeps every 8-lane group far below
+// lavapipe's 65535 loop iterations.
+constexpr uint64_t kMaxBatchSamplesPerPixel = 1024;
+
+// The alpha hook of lib/traverse.glsl runs only on triangles flagged alpha-masked (MASK and BLEND).
+std::vector<uint32_t> alphaFlags(const scene::Scene& scene) {
+    std::vector<bool> masked(scene.materials.size());
+    bool any = false;
+    for (size_t m = 0; m < scene.materials.size(); ++m) {
+        masked[m] = scene.materials[m].alphaMode != scene::AlphaMode::Opaque;
+        any = any || masked[m];
+    }
+    if (!any) return {};
+    std::vector<uint32_t> flags(scene.triangles.size(), 0);
+    for (size_t t = 0; t < scene.triangles.size(); ++t)
+        if (masked[scene.triangleMaterials[t]]) flags[t] = gpu::kTraceTriangleAlphaMasked;
+    return flags;
+}
+
+gpu::PtFrame cameraFrame(const scene::Camera& camera, uint32_t width, uint32_t height) {
+    glm::vec3 forward = camera.target - camera.position;
+    if (!(glm::length(forward) > 0.0f)) throw std::invalid_argument("the camera looks at its own position");
+    forward = glm::normalize(forward);
+    glm::vec3 right = glm::cross(forward, camera.up);
+    if (!(glm::length(right) > 1e-6f))
+        throw std::invalid_argument("the camera's up direction is parallel to its view direction");
+    right = glm::normalize(right);
+    const glm::vec3 up = glm::cross(right, forward);
+    const float tanHalf = std::tan(0.5f * camera.fovYRadians);
+    const float aspect = static_cast<float>(width) / static_cast<float>(height);
+    gpu::PtFrame f{};
+    f.cameraOrigin = glm::vec4(camera.position, 1.0f);
+    f.cameraForward = glm::vec4(forward, 0.0f);
+    f.cameraRight = glm::vec4(right * tanHalf * aspect, 0.0f);
+    f.cameraUp = glm::vec4(up * tanHalf, 0.0f);
+    return f;
+}
+
+// The batch's and the film's buffers.
+struct FrameBuffers {
+    RayBuffer queueRays[2];
+    Buffer queueSlots[2];
+    RayBuffer shadowRays;
+    Buffer shadowSlots, shadowContribution, hits;
+    Buffer throughput, radiance, aovAlbedo, aovNormalDepth;
+    Buffer counters, args, truncated;
+    Buffer film, filmAlbedo, filmNormalDepth;
+    Buffer frameConstants;
+    BindingSet frameSet;
+
+    FrameBuffers(const Context& ctx, const PtLayouts&, uint32_t capacity, uint32_t pixels, bool aovs) {
+        auto device = [&](uint64_t bytes, const char* name) {
+            return Buffer(ctx, std::max<uint64_t>(bytes, 16), MemoryUsage::DeviceLocal, name);
+        };
+        queueRays[0] = RayBuffer(ctx, capacity, "pt/queue0-rays");
+        queueRays[1] = RayBuffer(ctx, capacity, "pt/queue1-rays");
+        queueSlots[0] = device(uint64_t{capacity} * 4, "pt/queue0-slots");
+        queueSlots[1] = device(uint64_t{capacity} * 4, "pt/queue1-slots");
+        shadowRays = RayBuffer(ctx, capacity, "pt/shadow-rays");
+        shadowSlots = device(uint64_t{capacity} * 4, "pt/shadow-slots");
+        shadowContribution = device(uint64_t{capacity} * 16, "pt/shadow-contribution");
+        hits = device(uint64_t{capacity} * sizeof(gpu::Hit), "pt/hits");
+        throughput = device(uint64_t{capacity} * 16, "pt/throughput");
+        radiance = device(uint64_t{capacity} * 16, "pt/radiance");
+        aovAlbedo = device(aovs ? uint64_t{capacity} * 16 : 16, "pt/aov-albedo");
+        aovNormalDepth = device(aovs ? uint64_t{capacity} * 16 : 16, "pt/aov-normal-depth");
+        counters = device(gpu::kPtCounterWords * 4, "pt/counters");
+        args = device(gpu::kPtArgsWords * 4, "pt/args");
+        truncated = device(4, "pt/truncated");
+        film = device(uint64_t{pixels} * 16, "pt/film");
+        filmAlbedo = device(aovs ? uint64_t{pixels} * 16 : 16, "pt/film-albedo");
+        filmNormalDepth = device(aovs ? uint64_t{pixels} * 16 : 16, "pt/film-normal-depth");
+        frameConstants = Buffer(ctx, sizeof(gpu::PtFrame), MemoryUsage::DeviceLocal, "pt/frame",
+                                VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
+        frameSet = BindingSet(ctx, ptFrameBindings(), "pt/frame-set");
+        frameSet.writeUniformBuffer(0, frameConstants, 0, sizeof(gpu::PtFrame));
+    }
+
+    uint64_t bytes() const {
+        uint64_t sum = 0;
+        for (const Buffer* b : {&queueSlots[0], &queueSlots[1], &shadowSlots, &shadowContribution, &hits, &throughput,
+                                &radiance, &aovAlbedo, &aovNormalDepth, &counters, &args, &film, &filmAlbedo,
+                                &filmNormalDepth})
+            sum += b->sizeBytes();
+        return sum + queueRays[0].buffer().sizeBytes() * 2 + shadowRays.buffer().sizeBytes();
+    }
+
+    void fillAddresses(gpu::PtFrame& f) const {
+        f.throughput = throughput.address();
+        f.radiance = radiance.address();
+        f.aovAlbedo = aovAlbedo.address();
+        f.aovNormalDepth = aovNormalDepth.address();
+        f.queueRays0 = queueRays[0].buffer().address();
+        f.queueRays1 = queueRays[1].buffer().address();
+        f.queueSlots0 = queueSlots[0].address();
+        f.queueSlots1 = queueSlots[1].address();
+        f.hits = hits.address();
+        f.shadowRays = shadowRays.buffer().address();
+        f.shadowSlots = shadowSlots.address();
+        f.shadowContribution = shadowContribution.address();
+        f.counters = counters.address();
+        f.film = film.address();
+        f.filmAlbedo = filmAlbedo.address();
+        f.filmNormalDepth = filmNormalDepth.address();
+    }
+};
+
+}  // namespace
+
+uint64_t PathTracerStats::raysTraced() const {
+    uint64_t sum = 0;
+    for (uint64_t r : extensionRays) sum += r;
+    for (uint64_t r : shadowRays) sum += r;
+    return sum;
+}
+
+struct WavefrontRenderer::Impl {
+    const Context& ctx;
+    LbvhBuilder builder;
+    TraceGatherPass gather;
+    PtLayouts layouts;
+    PtGeneratePass generate;
+    PtQueueArgsPass queueArgs;
+    PtShadePass shade;
+    PtAccumulatePass accumulate;
+    PtResolvePass resolve;
+    // Built on first use: their stack size depends on the tree's depth bound.
+    std::optional<PtExtendPass> extend;
+    std::optional<PtShadowPass> shadow;
+
+    Impl(const Context& c, const BuildOptions& options)
+        : ctx(c),
+          builder(c, options),
+          gather(c),
+          layouts(c),
+          generate(c, layouts),
+          queueArgs(c),
+          shade(c, layouts),
+          accumulate(c, layouts),
+          resolve(c, layouts) {}
+
+    void ensureTracePasses(uint32_t stackNeed) {
+        if (extend && extend->options().stackEntries >= stackNeed) return;
+        TracePassOptions options;
+        options.stackEntries = std::max(kDefaultTraceStackEntries, stackNeed);
+        extend.emplace(ctx, layouts, options);
+        shadow.emplace(ctx, layouts, options);
+    }
+};
+
+WavefrontRenderer::WavefrontRenderer(const Context& ctx, const BuildOptions& bvhOptions)
+    : impl_(std::make_unique<Impl>(ctx, bvhOptions)) {}
+
+WavefrontRenderer::~WavefrontRenderer() = default;
+
+uint64_t WavefrontRenderer::bytesPerPath() {
+    // Two extension queues (ray + slot), the shadow queue (ray + slot + contribution), hits, throughput,
+    // radiance and the two AOV entries.
+    return 2 * (sizeof(gpu::Ray) + 4) + (sizeof(gpu::Ray) + 4 + 16) + sizeof(gpu::Hit) + 16 + 16 + 32;
+}
+
+uint64_t WavefrontRenderer::batchPathsFor(const Context& ctx, const PathTracerSettings& settings) {
+    const uint64_t pixels = uint64_t{settings.width} * settings.height;
+    const uint64_t total = pixels * settings.samplesPerPixel;
+    uint64_t batch = settings.batchPaths > 0 ? settings.batchPaths
+                                             : (ctx.info().isCpu() ? kDefaultBatchPathsCpu : kDefaultBatchPathsGpu);
+    batch = std::min(batch, total);
+    batch = std::min<uint64_t>(batch, ctx.info().maxTexelBufferElements / gpu::kTraceTexelsPerRay);
+    batch = std::min(batch, pixels * kMaxBatchSamplesPerPixel);
+    // A quarter of the device's memory at most (the scene and its BVH need the rest), and never a buffer
+    // past one allocation.
+    const uint64_t deviceBytes = ctx.info().deviceLocalBytes();
+    if (deviceBytes > 0) batch = std::min(batch, std::max<uint64_t>(deviceBytes / 4 / bytesPerPath(), 1));
+    if (ctx.info().maxMemoryAllocationSize > 0)
+        batch = std::min<uint64_t>(batch, ctx.info().maxMemoryAllocationSize / sizeof(gpu::Ray));
+    batch = std::min<uint64_t>(batch, UINT32_MAX / 2);
+    return std::max<uint64_t>(batch, 1);
+}
+
+PathTracerOutput WavefrontRenderer::render(const scene::Scene& scene, const RgbaImage& environmentMap,
+                                           const PathTracerSettings& settings, GpuProfiler* profiler,
+                                           StageTimes* times, PathTracerStats* stats,
+                                           const BatchProgress& progress) {
+    if (settings.width == 0 || settings.height == 0 || settings.samplesPerPixel == 0)
+        throw std::invalid_argument("the path tracer needs a non-empty image and at least one sample");
+    if (settings.maxDepth > gpu::kPtMaxDepth)
+        throw std::invalid_argument("--max-depth " + std::to_string(settings.maxDepth) + " exceeds the limit of " +
+                                    std::to_string(gpu::kPtMaxDepth));
+    Impl& im = *impl_;
+    const Context& ctx = im.ctx;
+
+    auto uploadStart = std::chrono::steady_clock::now();
+    GpuSceneGeometry geometry = GpuSceneGeometry::upload(ctx, scene);
+    PtSceneData sceneData(ctx, scene, geometry, environmentMap);
+    for (const std::string& warning : sceneData.warnings()) std::fprintf(stderr, "warning: %s\n", warning.c_str());
+    std::vector<uint32_t> flags = alphaFlags(scene);
+    Buffer flagBuffer;
+    if (!flags.empty()) {
+        flagBuffer = Buffer(ctx, flags.size() * 4, MemoryUsage::DeviceLocal, "pt/triangle-flags");
+        flagBuffer.upload(flags);
+    }
+    if (times) times->add("scene/upload", msSince(uploadStart), "host");
+
+    // The BVH: one submit.
+    CommandRecorder rec(ctx, profiler);
+    im.builder.record(rec, geometry);
+    rec.barrier();
+    TraceGpuBvh gpuBvh = traceGpuBvh(im.builder.bvh(), geometry);
+    if (flagBuffer.valid()) gpuBvh.triangleFlags = flagBuffer.address();
+    TraceGeometry traceGeometry(ctx, rec, im.gather, gpuBvh);
+    rec.submitAndWait(times);
+    const uint32_t stackNeed = traceGeometry.view().stackEntries;
+    im.ensureTracePasses(stackNeed);
+
+    const auto pixels = static_cast<uint32_t>(uint64_t{settings.width} * settings.height);
+    const uint64_t totalPaths = uint64_t{pixels} * settings.samplesPerPixel;
+    const uint64_t batch = batchPathsFor(ctx, settings);
+    FrameBuffers fb(ctx, im.layouts, static_cast<uint32_t>(batch), pixels, settings.aovs);
+
+    gpu::PtFrame frame = cameraFrame(scene.camera, settings.width, settings.height);
+    fb.fillAddresses(frame);
+    frame.width = settings.width;
+    frame.height = settings.height;
+    frame.pixelCount = pixels;
+    frame.samplesPerPixel = settings.samplesPerPixel;
+    frame.seed = settings.seed;
+    frame.maxDepth = settings.maxDepth;
+    frame.flags = (settings.nextEventEstimation ? gpu::kPtFlagNee : 0u) | (settings.aovs ? gpu::kPtFlagAovs : 0u);
+    frame.batchCapacity = static_cast<uint32_t>(batch);
+    frame.rouletteFromBounce = settings.rouletteFromBounce;
+    sceneData.fillFrame(frame);
+    fb.frameConstants.upload(&frame, sizeof(frame));
+
+    PtSets sets;
+    sets.scene = sceneData.set();
+    sets.frame = fb.frameSet.set();
+    const VkDeviceAddress argsAddress = fb.args.address();
+
+    auto queueArgs = [&](uint32_t countWord, uint32_t statWord, uint32_t traceArgs, uint32_t traceOrder,
+                         uint32_t traceWorkgroup, uint32_t otherArgs, uint32_t otherWorkgroup) {
+        gpu::PtQueueArgsPush push{};
+        push.countWord = countWord;
+        push.statWord = statWord;
+        push.traceArgsWord = traceArgs;
+        push.traceOrderWord = traceOrder;
+        push.traceWorkgroup = traceWorkgroup;
+        push.otherArgsWord = otherArgs;
+        push.otherWorkgroup = otherWorkgroup;
+        push.maxGroupsX = im.queueArgs.maxGroupsX();
+        push.counters = fb.counters.address();
+        push.args = fb.args.address();
+        im.queueArgs.record(rec, push);
+    };
+
+    PathTracerStats local;
+    PathTracerStats& st = stats ? *stats : local;
+    st = PathTracerStats{};
+    st.extensionRays.assign(settings.maxDepth + 1, 0);
+    st.shadowRays.assign(settings.maxDepth + 1, 0);
+    st.batchPaths = batch;
+    st.frameBytes = fb.bytes();
+    st.lightCount = sceneData.summary().lightCount;
+
+    rec.fill(fb.film, 0);
+    if (settings.aovs) {
+        rec.fill(fb.filmAlbedo, 0);
+        rec.fill(fb.filmNormalDepth, 0);  // depth 0 = nothing hit yet (pt_accumulate)
+    }
+    rec.fill(fb.truncated, 0);
+    const auto renderStart = std::chrono::steady_clock::now();
+    std::vector<uint32_t> counterWords(gpu::kPtCounterWords);
+    for (uint64_t first = 0; first < totalPaths; first += batch) {
+        throwIfInterrupted();
+        const auto count = static_cast<uint32_t>(std::min(batch, totalPaths - first));
+        gpu::PtPush push{};
+        push.firstPathLo = static_cast<uint32_t>(first);
+        push.firstPathHi = static_cast<uint32_t>(first >> 32);
+        push.pathCount = count;
+        {
+            auto pt = rec.scope("pt");
+            rec.fill(fb.counters, 0);
+            rec.barrier();
+            im.generate.record(rec, sets, push);
+            rec.barrier();
+            for (uint32_t bounce = 0; bounce <= settings.maxDepth; ++bounce) {
+                const uint32_t current = bounce & 1u, next = current ^ 1u;
+                const uint32_t currentWord = current == 0 ? gpu::kPtCounterQueue0 : gpu::kPtCounterQueue1;
+                const uint32_t nextWord = next == 0 ? gpu::kPtCounterQueue0 : gpu::kPtCounterQueue1;
+                const std::string bounceName = "bounce" + std::to_string(bounce);
+                auto bounceScope = rec.scope(bounceName);
+                push.bounce = bounce;
+                rec.fill(fb.counters, 0, nextWord * 4, 4);
+                rec.fill(fb.counters, 0, gpu::kPtCounterShadow * 4, 4);
+                queueArgs(currentWord, gpu::kPtCounterBounceStats + 2 * bounce, gpu::kPtArgsExtend,
+                          gpu::kPtArgsExtendOrder, im.extend->workgroupSize(), gpu::kPtArgsShade,
+                          im.shade.workgroupSize());
+                rec.barrier();
+                if (reorder_) {
+                    RayQueueView view{&fb.queueRays[current], &fb.queueSlots[current], nullptr, &fb.counters,
+                                      currentWord, static_cast<uint32_t>(batch), bounce, false};
+                    reorder_->record(rec, view);
+                    rec.barrier();
+                }
+                TraceLaunch extendLaunch;
+                extendLaunch.rays = &fb.queueRays[current];
+                extendLaunch.results = &fb.hits;
+                extendLaunch.rayCount = static_cast<uint32_t>(batch);
+                extendLaunch.deviceRayCount = &fb.counters;
+                extendLaunch.deviceRayCountOffset = currentWord * 4;
+                extendLaunch.truncated = &fb.truncated;
+                im.extend->record(rec, traceGeometry.view(), extendLaunch, fb.args, argsAddress, sets);
+                rec.barrier();
+                PtSets shadeSets = sets;
+                shadeSets.rays = fb.queueRays[current].set();
+                im.shade.record(rec, shadeSets, push, fb.args);
+                rec.barrier();
+                if (bounce == settings.maxDepth) break;  // the last bounce queues no shadow rays
+                if (!settings.nextEventEstimation) continue;
+                {
+                    auto shadowQueue = rec.scope("shadow_queue");
+                    queueArgs(gpu::kPtCounterShadow, gpu::kPtCounterBounceStats + 2 * bounce + 1, gpu::kPtArgsShadow,
+                              gpu::kPtArgsShadowOrder, im.shadow->workgroupSize(), gpu::kPtNoTexture, 1);
+                }
+                rec.barrier();
+                if (reorder_) {
+                    RayQueueView view{&fb.shadowRays, &fb.shadowSlots, &fb.shadowContribution, &fb.counters,
+                                      gpu::kPtCounterShadow, static_cast<uint32_t>(batch), bounce, true};
+                    reorder_->record(rec, view);
+                    rec.barrier();
+                }
+                TraceLaunch shadowLaunch;
+                shadowLaunch.rays = &fb.shadowRays;
+                shadowLaunch.results = &fb.counters;
+                shadowLaunch.rayCount = static_cast<uint32_t>(batch);
+                shadowLaunch.deviceRayCount = &fb.counters;
+                shadowLaunch.deviceRayCountOffset = gpu::kPtCounterShadow * 4;
+                shadowLaunch.truncated = &fb.truncated;
+                im.shadow->record(rec, traceGeometry.view(), shadowLaunch, fb.args, argsAddress, sets);
+                rec.barrier();
+            }
+            im.accumulate.record(rec, sets, push, pixels);
+            rec.barrier();
+        }
+        rec.submitAndWait(times);
+        fb.counters.download(counterWords.data(), counterWords.size() * 4);
+        for (uint32_t b = 0; b <= settings.maxDepth; ++b) {
+            st.extensionRays[b] += counterWords[gpu::kPtCounterBounceStats + 2 * b];
+            st.shadowRays[b] += counterWords[gpu::kPtCounterBounceStats + 2 * b + 1];
+        }
+        st.nonFiniteSamples += counterWords[gpu::kPtCounterNonFinite];
+        ++st.batches;
+        if (progress) progress(first + count, totalPaths, st.raysTraced());
+    }
+
+    // Resolve: film to images.
+    Buffer resolved(ctx, uint64_t{pixels} * 16, MemoryUsage::DeviceLocal, "pt/resolved");
+    Buffer resolvedAlbedo(ctx, settings.aovs ? uint64_t{pixels} * 16 : 16, MemoryUsage::DeviceLocal,
+                          "pt/resolved-albedo");
+    Buffer resolvedNormalDepth(ctx, settings.aovs ? uint64_t{pixels} * 16 : 16, MemoryUsage::DeviceLocal,
+                               "pt/resolved-normal-depth");
+    {
+        auto pt = rec.scope("pt");
+        gpu::PtResolvePush push{};
+        push.resolved = resolved.address();
+        push.resolvedAlbedo = resolvedAlbedo.address();
+        push.resolvedNormalDepth = resolvedNormalDepth.address();
+        im.resolve.record(rec, sets, push, pixels);
+    }
+    rec.submitAndWait(times);
+    st.renderMs = msSince(renderStart);
+    fb.truncated.download(&counterWords[0], 4);
+    st.truncatedRays = counterWords[0];
+
+    st.bvhNodes = im.builder.bvh().nodeCount;
+    st.bvhBytes = im.builder.bvhBytes();
+    st.buildBytes = im.builder.deviceBytes();
+    st.traversalStack = stackNeed;
+    im.builder.header().download(&st.bvhHeight, 4, offsetof(gpu::BvhBuildHeader, treeHeight));
+
+    PathTracerOutput out;
+    out.beauty.width = static_cast<int>(settings.width);
+    out.beauty.height = static_cast<int>(settings.height);
+    out.beauty.rgba = resolved.download<float>(uint64_t{pixels} * 4);
+    if (settings.aovs) {
+        std::vector<float> albedo = resolvedAlbedo.download<float>(uint64_t{pixels} * 4);
+        std::vector<float> normalDepth = resolvedNormalDepth.download<float>(uint64_t{pixels} * 4);
+        out.albedo.resize(uint64_t{pixels} * 3);
+        out.normal.resize(uint64_t{pixels} * 3);
+        out.depth.resize(pixels);
+        for (uint32_t p = 0; p < pixels; ++p) {
+            for (int c = 0; c < 3; ++c) {
+                out.albedo[p * 3 + c] = albedo[p * 4 + c];
+                out.normal[p * 3 + c] = normalDepth[p * 4 + c];
+            }
+            out.depth[p] = normalDepth[p * 4 + 3];
+        }
+    }
+    return out;
+}
+
+}  // namespace rt

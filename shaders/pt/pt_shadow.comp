@@ -1,0 +1,48 @@
+#version 460
+// Wavefront "shadow": any-hit traversal of the shadow queue (set 1) with the alpha hook, then each
+// unoccluded ray adds its contribution (computed by pt_shade with the light's MIS weight) to its path's
+// radiance. A path has at most one shadow ray per bounce, so each slot is written by one invocation and
+// the sum's order is fixed: shade's terms first, then this one, bounce by bounce.
+// Contract: reads shadow rays, slots and contributions [0, count); writes radiance of those slots; the
+// TracePush hits buffer is unused (the occluder is consumed here).
+#extension GL_GOOGLE_include_directive : require
+#extension GL_KHR_shader_subgroup_ballot : require
+#include "shared/trace.h"
+#include "lib/common.glsl"
+#include "lib/pt_scene.glsl"
+
+#define RT_TRACE_ALPHA_HOOK
+bool traceAlphaAccepts(uint triangleId, vec2 barycentrics) { return ptAlphaAccepts(triangleId, barycentrics); }
+#include "lib/traverse.glsl"
+
+layout(push_constant, scalar) uniform Push { TracePush pc; };
+
+vec4 loadVec4(uint64_t address, uint i) {
+    Uint64Array w = Uint64Array(address);
+    return uintBitsToFloat(uvec4(unpackUint2x32(w.v[2u * i]), unpackUint2x32(w.v[2u * i + 1u])));
+}
+
+void main() {
+    uint i = traceRayIndex(pc);
+    uint count = min(pc.rayCount, UintArray(pc.rayCountAddress).v[0]);
+    TraceCounters c = traceCountersZero();
+    bool valid = i < count;
+    Ray ray = Ray(vec4(0.0), vec4(0.0, 0.0, 1.0, 0.0));
+    if (valid) ray = traceLoadRay(i);
+    bool truncated;
+    uint occluder = traceAnyHit(ray, valid, pc.rootIndex, c, truncated);
+    if (valid) {
+        if (occluder == kHitMiss) {
+            uint slot = UintArray(frame.shadowSlots).v[i];
+            vec4 sum = loadVec4(frame.radiance, slot) + vec4(loadVec4(frame.shadowContribution, i).rgb, 0.0);
+            uvec4 bits = floatBitsToUint(sum);
+            Uint64Array w = Uint64Array(frame.radiance);
+            w.v[2u * slot] = packUint2x32(bits.xy);
+            w.v[2u * slot + 1u] = packUint2x32(bits.zw);
+        }
+        if (truncated && pc.truncated != 0) atomicAdd(UintArray(pc.truncated).v[0], 1u);
+        if (kTraceStatistics)
+            TraceRayStatsArray(pc.rayStats).v[i] = TraceRayStats(c.nodes, c.triangles, c.iterations, 0u);
+    }
+    traceWriteGroupStats(c, pc);
+}
