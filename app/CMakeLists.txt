@@ -16,6 +16,9 @@ add_dependencies(rt_app rt_git_commit)
 add_executable(rendertool main.cpp)
 target_link_libraries(rendertool PRIVATE rt_app rt_warnings)
 
+add_executable(rendertool-compare compare_main.cpp)
+target_link_libraries(rendertool-compare PRIVATE rt_io rt_warnings)
+
 if(RT_BUILD_BENCH)
     file(GLOB RT_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
     if(RT_BENCH_SOURCES)
