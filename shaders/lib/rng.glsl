@@ -15,8 +15,10 @@ uint hashCombine(uint a, uint b) { return pcgHash(a ^ (b + 0x9e3779b9u + (a << 6
 // A float in [0, 1) from 24 random bits (exactly representable, never 1.0).
 float uintToUnitFloat(uint x) { return float(x >> 8) * (1.0 / 16777216.0); }
 
+// The seed is hashed on its own first: hashCombine(seed, pixel) alone mixes a small seed so weakly that
+// seeds 1 and 2 give nearly the same streams, moved to other pixels.
 float randomUnit(uint pixel, uint sampleIndex, uint dimension, uint seed) {
-    return uintToUnitFloat(hashCombine(hashCombine(hashCombine(seed, pixel), sampleIndex), dimension));
+    return uintToUnitFloat(hashCombine(hashCombine(hashCombine(pcgHash(seed), pixel), sampleIndex), dimension));
 }
 
 #endif
