@@ -19,8 +19,8 @@ What is converted (the subset rendertool's benchmarks use):
               as rendertool takes them (intensity -> W/sr, directional lux -> irradiance)
   environment `constant`: --env R,G,B; by default white (radiance 1) when the scene has neither emission nor
               punctual lights, as rendertool does, else none
-  camera      --camera-json (what rendertool actually used), else the glTF camera, else rendertool's
-              default framing (inside a room, or the bounds seen from +z)
+  camera      --camera-json (what rendertool actually used), else the glTF camera, else an approximation
+              of rendertool's default framing (inside a room, or the bounds seen from +z; README.md)
   integrator  `path` with max_depth = D + 1 and rr_depth = B + 1 (see tools/mitsuba/README.md), box filter
 
 Dropped, with a warning naming the material: every texture, metallic/roughness/specular (all surfaces are
@@ -47,7 +47,8 @@ TYPE_WIDTH = {"SCALAR": 1, "VEC2": 2, "VEC3": 3, "VEC4": 4, "MAT2": 4, "MAT3": 9
 
 MODE_TRIANGLES, MODE_STRIP, MODE_FAN = 4, 5, 6
 
-# rendertool's default framing (engine/scene/camera.h): field of view and the interior test's threshold.
+# rendertool's default framing (engine/scene/camera.h): its fields of view, and the threshold of its former
+# interior test (the share of the area facing the bounds centre), which the fallback camera still uses.
 DEFAULT_FOV_DEGREES = 45.0
 INTERIOR_FOV_DEGREES = 65.0
 INTERIOR_SHARE = 0.6
@@ -451,7 +452,8 @@ def bounds_of(parts):
 
 
 def looks_like_interior(parts, centre):
-    """rendertool's test (engine/scene/camera.cpp): most of the area faces the centre of the bounds."""
+    """rendertool's former interior test: most of the area faces the centre of the bounds. (rendertool now
+    casts rays instead; --camera-json gives its exact camera.)"""
     inward = total = 0.0
     for part in parts:
         for a, b, c in part.triangles:
