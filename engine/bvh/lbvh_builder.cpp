@@ -149,7 +149,8 @@ void LbvhBuilder::reserve(uint32_t triangleCount) {
     const uint64_t inner = std::max<uint64_t>(n - 1, 1);
     const uint64_t keyBytes = 8;  // 30-bit codes share their word with the triangle id
     const bool sortIds = options_.mortonBits == 63;  // 30-bit keys carry their ids
-    const uint64_t deviceBytes = m.ctx.info().deviceLocalBytes();
+    // What the device can still give (on lavapipe the host's available memory, not its heap's size).
+    const MemoryBudget budget = deviceMemoryBudget(m.ctx.info());
     // The builders that emit the intermediate tree (bvh_build.h) for bvh/layout and bvh/boxes.
     const bool intermediateTree = m.layout.has_value();
     const bool karras = options_.builder == BuilderKind::Karras;
@@ -168,11 +169,12 @@ void LbvhBuilder::reserve(uint32_t triangleCount) {
                     (m.sort.buildsTexelPasses() ? m.sort.scratchTexels(static_cast<uint32_t>(n)) * 4 : 0);
     if (m.splitList) need += m.splitList->requiredBytes(static_cast<uint32_t>(n), m.sort);
     if (m.ploc) need += m.ploc->requiredBytes(static_cast<uint32_t>(n));
-    if (deviceBytes > 0 && need > deviceBytes)
+    if (budget.bytes > 0 && need > budget.bytes)
         throw std::runtime_error(
             "the " + toString(options_.builder) + " BVH build of " + std::to_string(n) + " triangles with " +
             std::to_string(options_.mortonBits) + "-bit codes needs " + std::to_string(need >> 20) +
-            " MiB of device memory; the device has " + std::to_string(deviceBytes >> 20) + " MiB");
+            " MiB of device memory; the device has " + std::to_string(budget.bytes >> 20) + " MiB (" +
+            budget.source + ")");
     // Release the old set first so that growing never holds two sets at once.
     m.keyTexels.reset();
     m.slotSet = BindingSet();

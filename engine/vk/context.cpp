@@ -160,6 +160,19 @@ DeviceInfo describeDevice(VkPhysicalDevice pd, uint32_t index) {
         info.heaps.push_back({mem.memoryHeaps[h].size,
                               (mem.memoryHeaps[h].flags & VK_MEMORY_HEAP_DEVICE_LOCAL_BIT) != 0});
     }
+    if (p.apiVersion >= VK_API_VERSION_1_1 && hasDeviceExtension(pd, VK_EXT_MEMORY_BUDGET_EXTENSION_NAME)) {
+        VkPhysicalDeviceMemoryBudgetPropertiesEXT budget{
+            VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MEMORY_BUDGET_PROPERTIES_EXT};
+        VkPhysicalDeviceMemoryProperties2 mem2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MEMORY_PROPERTIES_2};
+        mem2.pNext = &budget;
+        vkGetPhysicalDeviceMemoryProperties2(pd, &mem2);
+        for (uint32_t h = 0; h < mem2.memoryProperties.memoryHeapCount; ++h) {
+            if (!(mem2.memoryProperties.memoryHeaps[h].flags & VK_MEMORY_HEAP_DEVICE_LOCAL_BIT)) continue;
+            // The budget may already be spent by other processes' usage; never below zero.
+            if (budget.heapBudget[h] > budget.heapUsage[h])
+                info.deviceLocalBudgetBytes += budget.heapBudget[h] - budget.heapUsage[h];
+        }
+    }
 
     // The features rendertool relies on, in the order a user would want to hear about them.
     VkPhysicalDeviceVulkan12Features f12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
@@ -219,6 +232,44 @@ uint64_t DeviceInfo::deviceLocalBytes() const {
     for (const auto& h : heaps)
         if (h.deviceLocal) total += h.sizeBytes;
     return total;
+}
+
+std::optional<uint64_t> memAvailableBytes(std::string_view meminfo) {
+    for (size_t at = 0; at < meminfo.size();) {
+        const size_t end = std::min(meminfo.find('\n', at), meminfo.size());
+        const std::string_view line = meminfo.substr(at, end - at);
+        at = end + 1;
+        constexpr std::string_view kKey = "MemAvailable:";
+        if (line.substr(0, kKey.size()) != kKey) continue;
+        // "MemAvailable:   22301120 kB": the kernel always writes kibibytes.
+        uint64_t kib = 0;
+        bool digits = false;
+        for (char c : line.substr(kKey.size())) {
+            if (c >= '0' && c <= '9') {
+                kib = kib * 10 + static_cast<uint64_t>(c - '0');
+                digits = true;
+            } else if (digits) {
+                break;
+            }
+        }
+        if (!digits) return std::nullopt;
+        return kib * 1024;
+    }
+    return std::nullopt;
+}
+
+MemoryBudget deviceMemoryBudget(const DeviceInfo& device) {
+    if (device.isCpu()) {
+        std::ifstream in("/proc/meminfo");
+        std::stringstream text;
+        text << in.rdbuf();
+        if (std::optional<uint64_t> available = memAvailableBytes(text.str()))
+            return {*available, "available host memory (MemAvailable)"};
+        // Not Linux, or no /proc: fall through to what the device reports.
+    }
+    if (device.deviceLocalBudgetBytes > 0)
+        return {device.deviceLocalBudgetBytes, "device-local memory budget (VK_EXT_memory_budget)"};
+    return {device.deviceLocalBytes(), "device-local memory"};
 }
 
 std::vector<DeviceInfo> enumerateDevices() {

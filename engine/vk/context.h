@@ -7,7 +7,9 @@
 #include <filesystem>
 #include <functional>
 #include <mutex>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace rt {
@@ -42,6 +44,9 @@ struct DeviceInfo {
     float timestampPeriodNs = 0;
     uint32_t timestampValidBits = 0;
     std::vector<MemoryHeapInfo> heaps;
+    // VK_EXT_memory_budget, read when the device was described: what this process may still allocate on
+    // the device-local heaps (heapBudget - heapUsage, summed); 0 when the device lacks the extension.
+    uint64_t deviceLocalBudgetBytes = 0;
     // Empty when the device has every feature rendertool needs; otherwise one sentence naming the first gap.
     std::string missingFeature;
 
@@ -49,6 +54,22 @@ struct DeviceInfo {
     std::string driverVersionString() const;
     uint64_t deviceLocalBytes() const;
 };
+
+// The memory a job may allocate on a device now, and where that figure comes from (for messages).
+struct MemoryBudget {
+    uint64_t bytes = 0;  // 0: not known, and nothing is refused for its total size
+    std::string source;  // e.g. "available host memory (MemAvailable)"
+};
+
+// On a CPU device (lavapipe) the host's MemAvailable, read now: lavapipe's memory heap is host memory
+// and its size a fixed report, not a limit (a Vulkan program allocated, mapped and wrote 8 blocks of
+// 1.5 GiB, 12 GiB in all, on lavapipe whose heap says 2 GiB). Else VK_EXT_memory_budget's figure where
+// the device has it, else the size of its device-local heaps. maxMemoryAllocationSize still bounds each
+// allocation, whatever the budget.
+MemoryBudget deviceMemoryBudget(const DeviceInfo& device);
+
+// MemAvailable in bytes from the text of /proc/meminfo; nullopt when it is not there.
+std::optional<uint64_t> memAvailableBytes(std::string_view meminfo);
 
 struct ContextOptions {
     std::string deviceSelector;  // "" = best device; a number = index; anything else = name substring
