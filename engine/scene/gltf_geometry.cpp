@@ -2,6 +2,7 @@
 
 #include <tiny_gltf.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 
@@ -70,8 +71,47 @@ void applyMorphTargets(const tinygltf::Model& model, const tinygltf::Primitive& 
     }
 }
 
+// COLOR_0 as linear RGBA (glTF vertex colours are linear): VEC3 or VEC4 of floats or of normalized
+// unsigned bytes or shorts. Integers the file forgot to mark normalized are read as if it had (what
+// exporters mean); any other encoding is ignored with a warning. Empty when ignored.
+std::vector<glm::vec4> readColors(const tinygltf::Model& model, int accessor, const Loc& loc,
+                                  Diagnostics& diag) {
+    const AccessorView view = viewAccessor(model, accessor, loc);
+    Loc accessorLoc = loc.with("accessor", accessor);
+    const int type = view.componentType;
+    const bool integer = type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ||
+                         type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
+    if ((type != TINYGLTF_COMPONENT_TYPE_FLOAT && !integer) ||
+        (view.components != 3 && view.components != 4)) {
+        diag.warnCapped("unusable COLOR_0", accessorLoc,
+                        "COLOR_0 must be VEC3 or VEC4 of floats or normalized unsigned bytes or shorts; "
+                        "ignored");
+        return {};
+    }
+    std::vector<glm::vec4> colors;
+    if (view.components == 4) {
+        colors = readVec4(model, accessor, "COLOR_0", loc);
+    } else {
+        const std::vector<glm::vec3> rgb = readVec3(model, accessor, "COLOR_0", loc);
+        colors.reserve(rgb.size());
+        for (const glm::vec3& c : rgb) colors.emplace_back(c, 1.0f);
+    }
+    if (integer && !view.normalized) {
+        diag.warnCapped("COLOR_0 not marked normalized", accessorLoc,
+                        "COLOR_0 of unsigned integers is not marked normalized; read as normalized");
+        const float scale = type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ? 1.0f / 255.0f : 1.0f / 65535.0f;
+        for (glm::vec4& c : colors) {
+            c = glm::vec4(glm::vec3(c) * scale, view.components == 4 ? c.a * scale : 1.0f);
+        }
+    }
+    for (glm::vec4& c : colors) {
+        for (int i = 0; i < 4; ++i) c[i] = std::isfinite(c[i]) ? std::clamp(c[i], 0.0f, 1.0f) : 1.0f;
+    }
+    return colors;
+}
+
 void readAttributes(const tinygltf::Model& model, const tinygltf::Primitive& prim, int positionAccessor,
-                    MeshData& mesh, const Loc& loc) {
+                    MeshData& mesh, Diagnostics& diag, const Loc& loc) {
     mesh.positions = readVec3(model, positionAccessor, "POSITION", loc);
     const uint64_t n = mesh.positions.size();
     if (int a = findAttribute(prim.attributes, "NORMAL"); a >= 0) {
@@ -85,6 +125,14 @@ void readAttributes(const tinygltf::Model& model, const tinygltf::Primitive& pri
     if (int a = findAttribute(prim.attributes, "TANGENT"); a >= 0) {
         mesh.tangents = readVec4(model, a, "TANGENT", loc);
         requireCount(mesh.tangents.size(), n, "TANGENT", a, loc);
+    }
+    if (int a = findAttribute(prim.attributes, "TEXCOORD_1"); a >= 0) {
+        mesh.texcoords1 = readVec2(model, a, "TEXCOORD_1", loc);
+        requireCount(mesh.texcoords1.size(), n, "TEXCOORD_1", a, loc);
+    }
+    if (int a = findAttribute(prim.attributes, "COLOR_0"); a >= 0) {
+        mesh.colors = readColors(model, a, loc, diag);
+        if (!mesh.colors.empty()) requireCount(mesh.colors.size(), n, "COLOR_0", a, loc);
     }
 }
 
@@ -117,8 +165,10 @@ uint32_t primitiveMaterial(const tinygltf::Model& model, const tinygltf::Primiti
 }
 
 void sanitizeTexcoordsAndTangents(MeshData& mesh) {
-    for (glm::vec2& uv : mesh.texcoords) {
-        if (!std::isfinite(uv.x) || !std::isfinite(uv.y)) uv = glm::vec2(0.0f);
+    for (std::vector<glm::vec2>* set : {&mesh.texcoords, &mesh.texcoords1}) {
+        for (glm::vec2& uv : *set) {
+            if (!std::isfinite(uv.x) || !std::isfinite(uv.y)) uv = glm::vec2(0.0f);
+        }
     }
     for (size_t i = 0; i < mesh.tangents.size(); ++i) {
         glm::vec3 t(mesh.tangents[i]);
@@ -147,7 +197,8 @@ void warnDropped(const DropCounts& dropped, int positionAccessor, Diagnostics& d
 // Finishes normals, texcoords and tangents once the triangle list is final. Compacting matters beyond
 // dropped triangles: exporters often let many primitives index one shared vertex accessor, and each
 // instance would otherwise copy all of it.
-void completeVertices(MeshData& mesh, bool needsTangents, Diagnostics& diag, const Loc& loc) {
+void completeVertices(MeshData& mesh, bool needsTangents, const std::string& texcoord1Slots,
+                      Diagnostics& diag, const Loc& loc) {
     if (mesh.normals.empty()) {
         makeFlatNormals(mesh);
     } else {
@@ -159,6 +210,13 @@ void completeVertices(MeshData& mesh, bool needsTangents, Diagnostics& diag, con
         }
     }
     if (mesh.texcoords.empty()) mesh.texcoords.assign(mesh.positions.size(), glm::vec2(0.0f));
+    if (!texcoord1Slots.empty() && mesh.texcoords1.empty()) {
+        // The material reads set 1 (for this primitive only the file can be wrong): set 0 stands in.
+        diag.warnCapped("no TEXCOORD_1 for their material", loc,
+                        "the material's " + texcoord1Slots +
+                            " reads TEXCOORD_1, which the primitive lacks; TEXCOORD_0 used");
+        mesh.texcoords1 = mesh.texcoords;
+    }
     sanitizeTexcoordsAndTangents(mesh);
     if (needsTangents && mesh.tangents.empty()) computeTangents(mesh);
 }
@@ -180,7 +238,7 @@ bool decodePrimitive(const tinygltf::Model& model, const tinygltf::Primitive& pr
     }
     out.material = primitiveMaterial(model, prim, materials, loc);
     MeshData& mesh = out.mesh;
-    readAttributes(model, prim, positionAccessor, mesh, loc);
+    readAttributes(model, prim, positionAccessor, mesh, diag, loc);
     applyMorphTargets(model, prim, weights, mesh, loc);
     uint64_t ignored = 0;
     mesh.triangles =
@@ -194,7 +252,11 @@ bool decodePrimitive(const tinygltf::Model& model, const tinygltf::Primitive& pr
     if (mesh.triangles.empty()) return false;
     const bool needsTangents =
         out.material < materials.needsTangents.size() && materials.needsTangents[out.material];
-    completeVertices(mesh, needsTangents, diag, loc);
+    const std::string noSlots;
+    const std::string& texcoord1Slots = out.material < materials.texcoord1Slots.size()
+                                            ? materials.texcoord1Slots[out.material]
+                                            : noSlots;
+    completeVertices(mesh, needsTangents, texcoord1Slots, diag, loc);
     return true;
 }
 

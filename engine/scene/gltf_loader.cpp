@@ -12,6 +12,7 @@
 #include <new>
 
 #include "engine/scene/diagnostics.h"
+#include "engine/scene/emitters.h"
 #include "engine/scene/gltf_geometry.h"
 #include "engine/scene/gltf_materials.h"
 #include "engine/scene/gltf_nodes.h"
@@ -459,7 +460,8 @@ Scene buildScene(std::span<const uint8_t> bytes, bool binary, const std::filesys
     phase = Clock::now();
     computeBounds(scene);
     scene.lights = detail::placeLights(model, nodes, diag);
-    scene.stats.emissiveTriangleCount = emissiveTriangles(scene).size();
+    scene.emitters = findEmitters(scene);
+    scene.stats.emissiveTriangleCount = scene.emitters.size();
     scene.camera = detail::chooseCamera(model, nodes, scene, options, chosen.index, diag);
     scene.environment = detail::chooseEnvironment(scene, options, diag);
     fillStats(scene, nodes, placed, bytes.size() + parsed.externalBytes);
@@ -494,9 +496,14 @@ Scene loadGuarded(std::span<const uint8_t> bytes, bool binary, const std::filesy
 
 }  // namespace
 
+// Everything the loader reads and the renderer shows; KHR_materials_volume only as far as thin-walled or
+// not (thicknessFactor), which is what a surface renderer can show of it.
 const std::vector<std::string>& supportedRequiredExtensions() {
-    static const std::vector<std::string> kSupported = {"KHR_mesh_quantization", "KHR_lights_punctual",
-                                                        "KHR_materials_emissive_strength"};
+    static const std::vector<std::string> kSupported = {
+        "KHR_mesh_quantization",      "KHR_lights_punctual",    "KHR_texture_transform",
+        "KHR_materials_emissive_strength",                      "KHR_materials_unlit",
+        "KHR_materials_specular",     "KHR_materials_transmission",
+        "KHR_materials_ior",          "KHR_materials_volume"};
     return kSupported;
 }
 

@@ -42,6 +42,7 @@ struct LoadOptions {
     std::optional<float> fovDegrees;
     std::optional<glm::vec3> envColor;            // --env R,G,B (scales envMap when both are given)
     std::optional<std::filesystem::path> envMap;  // --env FILE.exr, read by the renderer
+    bool envNone = false;  // --env none: a black environment whatever the scene's lights (wins over the two)
     float aspect = 1.0f;                          // image width / height, for the default framing
     uint64_t maxTriangles = kDefaultMaxTriangles;
     uint64_t maxFileBytes = kDefaultMaxFileBytes;  // all one load reads: the file, its buffers, its images

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace rt::scene::detail {
 namespace {
@@ -63,17 +64,181 @@ AlphaMode alphaMode(const std::string& mode, const Loc& loc, Diagnostics& diag) 
     return AlphaMode::Opaque;
 }
 
-int32_t slotTexture(int index, int texCoord, ColorSpace space, const char* slot, TextureBuilder& textures,
-                    Diagnostics& diag, const Loc& loc) {
-    if (index < 0) return kNoTexture;
+// A textureInfo wherever it sits: a core slot (tinygltf parsed it) or a material extension's (raw JSON).
+struct TextureInfoRef {
+    int index = -1;  // -1 = the slot is empty
+    int texCoord = 0;
+    const tinygltf::Value* transform = nullptr;  // its KHR_texture_transform object, if any
+};
+
+const tinygltf::Value* transformOf(const tinygltf::ExtensionMap& extensions) {
+    auto it = extensions.find("KHR_texture_transform");
+    return it != extensions.end() && it->second.IsObject() ? &it->second : nullptr;
+}
+
+TextureInfoRef infoRef(const tinygltf::TextureInfo& info) {
+    return {info.index, info.texCoord, transformOf(info.extensions)};
+}
+
+TextureInfoRef infoRef(const tinygltf::NormalTextureInfo& info) {
+    return {info.index, info.texCoord, transformOf(info.extensions)};
+}
+
+int checkedIndex(const tinygltf::Value& value, const char* name, const Loc& loc) {
+    if (!value.IsNumber()) loc.fail(std::string(name) + " is not a number");
+    const double number = value.GetNumberAsDouble();
+    if (!(number >= 0.0 && number < 1e9) || number != std::floor(number)) {
+        char text[32];
+        std::snprintf(text, sizeof text, "%g", number);
+        loc.fail(std::string(name) + " " + text + " is not a valid index");
+    }
+    return static_cast<int>(number);
+}
+
+// A textureInfo inside a material extension, e.g. KHR_materials_specular's specularTexture.
+TextureInfoRef infoRef(const tinygltf::Value& extension, const char* slot, const Loc& loc) {
+    const tinygltf::Value& info = extension.Get(slot);
+    if (info.Type() == tinygltf::NULL_TYPE) return {};
     Loc slotLoc = loc.with(slot);
-    if (texCoord != 0)
-        diag.warn(slotLoc, "texCoord " + std::to_string(texCoord) + " is not supported; TEXCOORD_0 used");
-    return textures.get(index, space, slotLoc);
+    if (!info.IsObject()) slotLoc.fail("is not a textureInfo object");
+    TextureInfoRef ref;
+    ref.index = checkedIndex(info.Get("index"), "index", slotLoc);
+    if (info.Has("texCoord")) ref.texCoord = checkedIndex(info.Get("texCoord"), "texCoord", slotLoc);
+    const tinygltf::Value& extensions = info.Get("extensions");
+    if (extensions.IsObject() && extensions.Get("KHR_texture_transform").IsObject())
+        ref.transform = &extensions.Get("KHR_texture_transform");
+    return ref;
+}
+
+glm::vec2 transformPair(const tinygltf::Value& transform, const char* name, glm::vec2 fallback,
+                        const Loc& loc) {
+    const tinygltf::Value& value = transform.Get(name);
+    if (value.Type() == tinygltf::NULL_TYPE) return fallback;
+    if (!value.IsArray() || value.ArrayLen() != 2 || !value.Get(0).IsNumber() || !value.Get(1).IsNumber())
+        loc.fail(std::string(name) + " must be an array of 2 numbers");
+    const glm::dvec2 pair(value.Get(0).GetNumberAsDouble(), value.Get(1).GetNumberAsDouble());
+    if (!std::isfinite(pair.x) || !std::isfinite(pair.y)) loc.fail(std::string(name) + " is NaN or infinite");
+    return glm::vec2(pair);
+}
+
+// KHR_texture_transform over the slot's own texCoord (the extension's texCoord overrides it). Sets
+// other than 0 and 1 are not kept: they warn and read TEXCOORD_0.
+TextureTransform textureTransform(const TextureInfoRef& ref, const Loc& slotLoc, Diagnostics& diag) {
+    TextureTransform uv;
+    int texCoord = ref.texCoord;
+    if (ref.transform != nullptr) {
+        const tinygltf::Value& t = *ref.transform;
+        Loc transformLoc = slotLoc.with("KHR_texture_transform");
+        uv.offset = transformPair(t, "offset", uv.offset, transformLoc);
+        uv.scale = transformPair(t, "scale", uv.scale, transformLoc);
+        if (t.Has("rotation")) {
+            if (!t.Get("rotation").IsNumber()) transformLoc.fail("rotation is not a number");
+            uv.rotation = checkedScalar(t.Get("rotation").GetNumberAsDouble(), -1e30f, 1e30f, "rotation",
+                                        transformLoc);
+        }
+        if (t.Has("texCoord")) texCoord = checkedIndex(t.Get("texCoord"), "texCoord", transformLoc);
+    }
+    if (texCoord < 0 || texCoord > 1) {
+        diag.warn(slotLoc, "texCoord " + std::to_string(texCoord) +
+                               " is not supported (only sets 0 and 1 are read); TEXCOORD_0 used");
+        texCoord = 0;
+    }
+    uv.texCoord = static_cast<uint32_t>(texCoord);
+    return uv;
+}
+
+// Reads one texture slot: the Scene texture (kNoTexture when empty or undecodable) and its coordinates.
+// A slot that reads TEXCOORD_1 is named in `texcoord1Slots`, for the primitives that lack the set.
+int32_t slotTexture(const TextureInfoRef& ref, ColorSpace space, const char* slot, TextureBuilder& textures,
+                    Diagnostics& diag, const Loc& loc, TextureTransform& uv, std::string& texcoord1Slots) {
+    if (ref.index < 0) return kNoTexture;
+    Loc slotLoc = loc.with(slot);
+    uv = textureTransform(ref, slotLoc, diag);
+    if (uv.texCoord == 1) texcoord1Slots += (texcoord1Slots.empty() ? "" : ", ") + std::string(slot);
+    return textures.get(ref.index, space, slotLoc);
+}
+
+const tinygltf::Value* extensionOf(const tinygltf::Material& mat, const char* name, const Loc& loc) {
+    auto it = mat.extensions.find(name);
+    if (it == mat.extensions.end()) return nullptr;
+    if (!it->second.IsObject()) loc.fail(std::string(name) + " is not an object");
+    return &it->second;
+}
+
+// A number of a material extension, `fallback` when absent; NaN, infinite or non-numbers are errors.
+float extensionScalar(const tinygltf::Value& extension, const char* name, float fallback, float lo, float hi,
+                      const Loc& loc) {
+    const tinygltf::Value& value = extension.Get(name);
+    if (value.Type() == tinygltf::NULL_TYPE) return fallback;
+    if (!value.IsNumber()) loc.fail(std::string(name) + " is not a number");
+    return checkedScalar(value.GetNumberAsDouble(), lo, hi, name, loc);
+}
+
+struct MaterialTextures {
+    TextureBuilder& builder;
+    Diagnostics& diag;
+    const Loc& loc;
+    std::string texcoord1Slots;
+
+    int32_t read(const TextureInfoRef& ref, ColorSpace space, const char* slot, TextureTransform& uv) {
+        return slotTexture(ref, space, slot, builder, diag, loc, uv, texcoord1Slots);
+    }
+};
+
+// KHR_materials_specular: the strength in specularTexture's A channel (linear), the F0 colour in
+// specularColorTexture's RGB (sRGB). The colour factor may exceed 1 (the ratified schema has no maximum).
+void readSpecular(const tinygltf::Material& mat, Material& out, MaterialTextures& textures) {
+    const Loc extLoc = textures.loc.with("KHR_materials_specular");
+    const tinygltf::Value* ext = extensionOf(mat, "KHR_materials_specular", textures.loc);
+    if (ext == nullptr) return;
+    out.specularFactor = extensionScalar(*ext, "specularFactor", 1.0f, 0.0f, 1.0f, extLoc);
+    const tinygltf::Value& colour = ext->Get("specularColorFactor");
+    if (colour.Type() != tinygltf::NULL_TYPE) {
+        if (!colour.IsArray()) extLoc.fail("specularColorFactor is not an array");
+        std::vector<double> values;
+        for (int i = 0; i < static_cast<int>(colour.ArrayLen()); ++i) {
+            if (!colour.Get(i).IsNumber()) extLoc.fail("specularColorFactor holds a non-number");
+            values.push_back(colour.Get(i).GetNumberAsDouble());
+        }
+        std::vector<float> c = checkedFactor(values, 3, "specularColorFactor", extLoc);
+        out.specularColorFactor = glm::max(glm::vec3(c[0], c[1], c[2]), 0.0f);
+    }
+    out.specularTexture = textures.read(infoRef(*ext, "specularTexture", extLoc), ColorSpace::Linear,
+                                        "specularTexture", out.specularUv);
+    out.specularColorTexture = textures.read(infoRef(*ext, "specularColorTexture", extLoc), ColorSpace::Srgb,
+                                             "specularColorTexture", out.specularColorUv);
+}
+
+// KHR_materials_transmission (R channel, linear), KHR_materials_ior, and of KHR_materials_volume only
+// whether the surface is thin: thicknessFactor 0 (its default) means light leaves the surface unbent.
+void readTransmission(const tinygltf::Material& mat, Material& out, MaterialTextures& textures) {
+    const Loc& loc = textures.loc;
+    if (const tinygltf::Value* ext = extensionOf(mat, "KHR_materials_transmission", loc)) {
+        const Loc extLoc = loc.with("KHR_materials_transmission");
+        out.transmission = extensionScalar(*ext, "transmissionFactor", 0.0f, 0.0f, 1.0f, extLoc);
+        out.transmissionTexture =
+            textures.read(infoRef(*ext, "transmissionTexture", extLoc), ColorSpace::Linear,
+                          "transmissionTexture", out.transmissionUv);
+    }
+    if (const tinygltf::Value* ext = extensionOf(mat, "KHR_materials_ior", loc)) {
+        const Loc extLoc = loc.with("KHR_materials_ior");
+        const float ior = extensionScalar(*ext, "ior", 1.5f, 0.0f, 1e6f, extLoc);
+        // The schema allows exactly 0 (an infinite index, F0 = 1) or at least 1.
+        out.ior = ior == 0.0f ? 0.0f : std::max(ior, 1.0f);
+        if (ior != out.ior) {
+            char text[32];
+            std::snprintf(text, sizeof text, "%g", ior);
+            textures.diag.warn(extLoc, "ior " + std::string(text) + " is below 1 (and not 0); 1 used");
+        }
+    }
+    if (const tinygltf::Value* ext = extensionOf(mat, "KHR_materials_volume", loc)) {
+        const Loc extLoc = loc.with("KHR_materials_volume");
+        out.thinWalled = extensionScalar(*ext, "thicknessFactor", 0.0f, 0.0f, 1e30f, extLoc) == 0.0f;
+    }
 }
 
 Material convertMaterial(const tinygltf::Material& mat, TextureBuilder& textures, const Loc& loc,
-                         Diagnostics& diag) {
+                         Diagnostics& diag, std::string& texcoord1Slots) {
     const tinygltf::PbrMetallicRoughness& pbr = mat.pbrMetallicRoughness;
     Material out;
     out.name = mat.name;
@@ -88,15 +253,19 @@ Material convertMaterial(const tinygltf::Material& mat, TextureBuilder& textures
     out.alphaCutoff = checkedScalar(mat.alphaCutoff, 0.0f, 1.0f, "alphaCutoff", loc);
     out.doubleSided = mat.doubleSided;
     out.normalScale = checkedScalar(mat.normalTexture.scale, -1e6f, 1e6f, "normalTexture.scale", loc);
-    out.baseColorTexture = slotTexture(pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord,
-                                       ColorSpace::Srgb, "baseColorTexture", textures, diag, loc);
-    out.metallicRoughnessTexture =
-        slotTexture(pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.texCoord,
-                    ColorSpace::Linear, "metallicRoughnessTexture", textures, diag, loc);
-    out.emissiveTexture = slotTexture(mat.emissiveTexture.index, mat.emissiveTexture.texCoord,
-                                      ColorSpace::Srgb, "emissiveTexture", textures, diag, loc);
-    out.normalTexture = slotTexture(mat.normalTexture.index, mat.normalTexture.texCoord, ColorSpace::Linear,
-                                    "normalTexture", textures, diag, loc);
+    MaterialTextures slots{textures, diag, loc, {}};
+    out.baseColorTexture =
+        slots.read(infoRef(pbr.baseColorTexture), ColorSpace::Srgb, "baseColorTexture", out.baseColorUv);
+    out.metallicRoughnessTexture = slots.read(infoRef(pbr.metallicRoughnessTexture), ColorSpace::Linear,
+                                              "metallicRoughnessTexture", out.metallicRoughnessUv);
+    out.emissiveTexture =
+        slots.read(infoRef(mat.emissiveTexture), ColorSpace::Srgb, "emissiveTexture", out.emissiveUv);
+    out.normalTexture =
+        slots.read(infoRef(mat.normalTexture), ColorSpace::Linear, "normalTexture", out.normalUv);
+    readSpecular(mat, out, slots);
+    readTransmission(mat, out, slots);
+    out.unlit = mat.extensions.count("KHR_materials_unlit") > 0;
+    texcoord1Slots = std::move(slots.texcoord1Slots);
     return out;
 }
 
@@ -209,9 +378,11 @@ MaterialUse convertMaterials(const tinygltf::Model& model, TextureBuilder& textu
     out.clear();
     out.reserve(model.materials.size() + 1);
     for (size_t m = 0; m < model.materials.size(); ++m) {
+        std::string texcoord1Slots;
         out.push_back(convertMaterial(model.materials[m], textures,
-                                      Loc().with("material", static_cast<int64_t>(m)), diag));
+                                      Loc().with("material", static_cast<int64_t>(m)), diag, texcoord1Slots));
         use.needsTangents.push_back(out.back().normalTexture != kNoTexture);
+        use.texcoord1Slots.push_back(std::move(texcoord1Slots));
     }
     // The glTF default material: white, fully metallic, fully rough (glTF 2.0, section 3.9.6).
     Material fallback;
@@ -219,6 +390,7 @@ MaterialUse convertMaterials(const tinygltf::Model& model, TextureBuilder& textu
     fallback.isDefault = true;
     use.defaultMaterial = static_cast<uint32_t>(out.size());
     use.needsTangents.push_back(false);
+    use.texcoord1Slots.emplace_back();
     out.push_back(fallback);
     return use;
 }

@@ -37,6 +37,15 @@ bool fitsFloat(const glm::dmat4& m) {
     return true;
 }
 
+// Keeps an optional per-vertex array parallel to the positions: `values` when the primitive has them,
+// else `fill`; an array no primitive has needed yet stays empty.
+template <typename T>
+void appendOptional(std::vector<T>& out, const std::vector<T>& values, size_t verticesAfter, T fill) {
+    if (values.empty() && out.empty()) return;
+    out.resize(verticesAfter - values.size(), fill);
+    out.insert(out.end(), values.begin(), values.end());
+}
+
 glm::mat3 cofactor(const glm::mat3& m) {
     // Columns of det(M) * M^-T: normals transform by it without dividing by a tiny determinant.
     return glm::mat3(glm::cross(m[1], m[2]), glm::cross(m[2], m[0]), glm::cross(m[0], m[1]));
@@ -107,6 +116,8 @@ bool appendInstance(Scene& scene, const MeshGeometry& geometry, const glm::dmat4
                                                                        : glm::vec3(0, 0, 1));
             scene.texcoords.push_back(mesh.texcoords[v]);
         }
+        appendOptional(scene.colors, mesh.colors, scene.positions.size(), glm::vec4(1.0f));
+        appendOptional(scene.texcoords1, mesh.texcoords1, scene.positions.size(), glm::vec2(0.0f));
         if (withTangents) {
             for (size_t v = 0; v < mesh.positions.size(); ++v) {
                 glm::vec4 t = mesh.tangents.empty() ? glm::vec4(anyPerpendicular(mesh.normals[v]), 1.0f)

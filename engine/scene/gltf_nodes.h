@@ -30,8 +30,9 @@ glm::dmat4 localTransform(const tinygltf::Node& node, const Loc& loc);
 
 // Appends one placement of `geometry`. A mirroring transform (negative determinant) swaps two corners
 // of every triangle so the winding stays counter-clockwise around the shading normal. `withTangents`:
-// the scene carries tangents (primitives without any get one perpendicular to the normal). Returns false
-// when a transformed position left the float range.
+// the scene carries tangents (primitives without any get one perpendicular to the normal). Colours and
+// TEXCOORD_1 start as soon as one primitive has them: the vertices before it get white and (0, 0), as
+// do later primitives without them. Returns false when a transformed position left the float range.
 bool appendInstance(Scene& scene, const MeshGeometry& geometry, const glm::dmat4& worldFromObject,
                     bool withTangents);
 

@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "engine/scene/camera.h"
+#include "engine/scene/emitters.h"
 
 namespace rt::scene::detail {
 namespace {
@@ -177,8 +179,28 @@ Camera chooseCamera(const tinygltf::Model& model, const SceneNodes& nodes, const
     return camera;
 }
 
+namespace {
+
+std::string formatNumber(double value) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.3g", value);
+    return text;
+}
+
+std::string colourText(const glm::vec3& c) {
+    char text[96];
+    std::snprintf(text, sizeof text, "(%.3g, %.3g, %.3g)", c.r, c.g, c.b);
+    return text;
+}
+
+}  // namespace
+
 Environment chooseEnvironment(const Scene& scene, const LoadOptions& options, Diagnostics& diag) {
     Environment env;
+    if (options.envNone) {
+        env.decision = "--env none: no environment, misses are black";
+        return env;
+    }
     if (options.envColor) {
         const glm::vec3& c = *options.envColor;
         if (!finite(c) || glm::any(glm::lessThan(c, glm::vec3(0.0f))))
@@ -196,20 +218,53 @@ Environment chooseEnvironment(const Scene& scene, const LoadOptions& options, Di
             throw InputError("--env " + map.string() + ": an environment map must be an .exr file");
         env.equirectMap = map;
         env.radiance = options.envColor.value_or(glm::vec3(1.0f));
+        env.decision =
+            "--env " + map.string() + " x " + colourText(env.radiance) + " replaces the default rule";
         return env;
     }
     if (options.envColor) {
         env.radiance = *options.envColor;
+        env.decision = "--env " + colourText(env.radiance) + " replaces the default rule";
         return env;
     }
-    const bool lit = !scene.lights.empty() || scene.stats.emissiveTriangleCount > 0;
-    if (!lit) {
-        env.radiance = glm::vec3(1.0f);
-        env.isDefault = true;
-        diag.warn(Loc(),
-                  "no emissive material and no punctual light: a constant white environment (radiance 1) "
-                  "lights the scene; --env changes it");
+    if (!scene.lights.empty()) {
+        const size_t count = scene.lights.size();
+        env.decision = std::to_string(count) +
+                       (count == 1 ? " punctual light lights" : " punctual lights light") +
+                       " the scene: no environment (--env adds one)";
+        return env;
     }
+    // The default environment is added unless the scene's own emitters light it. "Light it" is measured
+    // against what that environment would do: radiance 1 from every direction gives an unoccluded surface
+    // irradiance pi, so estimateEmitterLighting's mean irradiance over all surfaces, divided by pi, says
+    // how bright the scene would look by its emitters alone next to the default (a ratio of powers over
+    // areas, the same in any unit of length). The built-in Cornell box (a 1.3 x 1.05 light of radiance
+    // (17, 12, 4) in a 5.5 box) scores 0.084: its light is what lights it. A wall whose emissive texture is
+    // black but for two decal texels (DamagedHelmet's case), facing a floor, scores 0.00099
+    // (tests/unit/test_gltf_loader_materials.cpp), and decals on a convex model, shining away from all of
+    // it, score 0. The threshold sits between the two kinds with a factor of 8 to the Cornell box and 10
+    // to the decals. glTF caps emissiveFactor at 1, so without KHR_materials_emissive_strength an emitter
+    // reaches the threshold only where it fills a sizeable part of what the surfaces see (a wall glowing
+    // all over at radiance 1, facing the floor, scores 0.095, its form factor's 0.1 less the softening
+    // where they meet).
+    constexpr double kSelfLitRatio = 0.01;
+    const EmitterLighting lighting = estimateEmitterLighting(scene);
+    const bool one = scene.emitters.size() == 1;
+    std::string measured = std::to_string(scene.emitters.size());
+    measured += one ? " emissive triangle emits " : " emissive triangles emit ";
+    measured += formatNumber(lighting.powerW) + (one ? " W and gives" : " W and give");
+    measured += " the surfaces a mean irradiance " + formatNumber(lighting.ratioToEnvironment);
+    measured += " times the default environment's (threshold " + formatNumber(kSelfLitRatio) + ")";
+    if (!scene.emitters.empty() && lighting.ratioToEnvironment >= kSelfLitRatio) {
+        env.decision = "the scene is lit by its emitters: " + measured + "; no environment (--env adds one)";
+        return env;
+    }
+    env.radiance = glm::vec3(1.0f);
+    env.isDefault = true;
+    env.decision = (scene.emitters.empty() ? std::string("no emissive triangle and no punctual light")
+                                           : "the emitters are too weak to light the scene: " + measured) +
+                   "; a constant white environment (radiance 1) lights it (--env changes it)";
+    diag.warn(Loc(), env.decision);
     return env;
 }
 

@@ -120,6 +120,8 @@ void compactVertices(MeshData& mesh) {
     remapArray(mesh.normals, newIndex, next);
     remapArray(mesh.texcoords, newIndex, next);
     remapArray(mesh.tangents, newIndex, next);
+    remapArray(mesh.colors, newIndex, next);
+    remapArray(mesh.texcoords1, newIndex, next);
 }
 
 void makeFlatNormals(MeshData& mesh) {
@@ -131,6 +133,8 @@ void makeFlatNormals(MeshData& mesh) {
     mesh.positions = expandPerCorner(mesh.positions, mesh.triangles);
     mesh.texcoords = expandPerCorner(mesh.texcoords, mesh.triangles);
     mesh.tangents = expandPerCorner(mesh.tangents, mesh.triangles);
+    mesh.colors = expandPerCorner(mesh.colors, mesh.triangles);
+    mesh.texcoords1 = expandPerCorner(mesh.texcoords1, mesh.triangles);
     mesh.normals = std::move(normals);
     for (size_t i = 0; i < mesh.triangles.size(); ++i) {
         const uint32_t base = static_cast<uint32_t>(3 * i);

@@ -14,6 +14,8 @@ struct MeshData {
     std::vector<glm::vec3> normals;    // empty = not given
     std::vector<glm::vec2> texcoords;  // empty = not given
     std::vector<glm::vec4> tangents;   // empty = not given
+    std::vector<glm::vec4> colors;      // COLOR_0 as linear RGBA; empty = not given
+    std::vector<glm::vec2> texcoords1;  // TEXCOORD_1; empty = not given
     std::vector<glm::uvec3> triangles;
 };
 

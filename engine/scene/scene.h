@@ -32,6 +32,21 @@ inline constexpr int32_t kNoTexture = -1;
 // stochastic coverage (a ray passes with probability 1 - alpha). Mask compares alpha with alphaCutoff.
 enum class AlphaMode : uint32_t { Opaque = 0, Mask = 1, Blend = 2 };
 
+// Where a texture slot reads its coordinates: the TEXCOORD_n set and the KHR_texture_transform of the
+// textureInfo (uv' = T(offset) * R(rotation) * S(scale) * uv, as the extension defines it). The identity
+// when the file has no transform.
+struct TextureTransform {
+    glm::vec2 offset{0.0f};
+    float rotation = 0.0f;  // radians, as in KHR_texture_transform
+    glm::vec2 scale{1.0f};
+    uint32_t texCoord = 0;  // 0 = TEXCOORD_0, 1 = TEXCOORD_1 (the extension's texCoord overrides the slot's)
+    // Rows of the 2x3 affine map: uv' = (dot(row0, (u, v, 1)), dot(row1, (u, v, 1))).
+    glm::vec3 row0() const;
+    glm::vec3 row1() const;
+    glm::vec2 apply(glm::vec2 uv) const;
+    bool isIdentity() const;
+};
+
 struct Material {
     std::string name;
     glm::vec4 baseColorFactor{1.0f};  // linear RGBA, multiplies baseColorTexture
@@ -47,7 +62,28 @@ struct Material {
     float alphaCutoff = 0.5f;
     bool doubleSided = false;
     bool isDefault = false;  // the glTF default material, appended for primitives that name none
-    // Every texture is sampled with TEXCOORD_0; a texCoord other than 0 in the file gives a warning.
+    // Texture coordinates of each slot above (TEXCOORD_n and KHR_texture_transform).
+    TextureTransform baseColorUv, metallicRoughnessUv, emissiveUv, normalUv;
+
+    // KHR_materials_specular: the dielectric's specular strength and F0 colour (factor 0 makes a
+    // dielectric purely Lambertian). specularTexture's A channel multiplies specularFactor,
+    // specularColorTexture's RGB (sRGB) multiplies specularColorFactor.
+    float specularFactor = 1.0f;
+    glm::vec3 specularColorFactor{1.0f};
+    int32_t specularTexture = kNoTexture;
+    int32_t specularColorTexture = kNoTexture;
+    TextureTransform specularUv, specularColorUv;
+
+    // KHR_materials_transmission (R channel of transmissionTexture multiplies the factor) with
+    // KHR_materials_ior. thinWalled: no KHR_materials_volume, or thicknessFactor 0, so light passes the
+    // surface without bending, as the extensions define it.
+    float transmission = 0.0f;
+    int32_t transmissionTexture = kNoTexture;
+    TextureTransform transmissionUv;
+    float ior = 1.5f;        // >= 1, or exactly 0 (the extension's "infinite" index: F0 = 1)
+    bool thinWalled = true;
+
+    bool unlit = false;  // KHR_materials_unlit: the base colour is the radiance, light does not matter
 };
 
 bool isEmissive(const Material& material);
@@ -73,6 +109,15 @@ struct Texture {
     int32_t gltfImage = -1;
 };
 
+// An emissive triangle that is one of the scene's area lights, with the power it emits: area x pi x the
+// mean over the triangle of emissiveFactor x emissive texture x strength (each colour's mean, averaged
+// over R, G, B; the texture box-filtered, emitters.h says how it is integrated). Triangles whose emission integrates to zero (a black part of an emissive texture) are
+// not lights: BSDF-sampled rays still see their emission, with no light-sampling pdf to weigh against.
+struct Emitter {
+    uint32_t triangle = 0;  // index into Scene::triangles
+    float power = 0.0f;     // watts (radiometric units as glTF's are taken, see PunctualLight), > 0
+};
+
 enum class LightType : uint32_t { Point = 0, Spot = 1, Directional = 2 };
 
 // KHR_lights_punctual, placed by its node. glTF's photometric units are taken as radiometric: point and
@@ -93,7 +138,8 @@ struct PunctualLight {
 struct Environment {
     glm::vec3 radiance{0.0f};  // constant radiance, or the scale applied to equirectMap
     std::optional<std::filesystem::path> equirectMap;  // an .exr the renderer reads (equirectangular)
-    bool isDefault = false;  // added because the scene has neither emissive triangles nor punctual lights
+    bool isDefault = false;  // added because the scene's own lights are too weak to see it by (see decision)
+    std::string decision;    // one line: why the environment is what it is (printed by rendertool)
 };
 
 struct Camera {
@@ -145,6 +191,12 @@ struct Scene {
     std::vector<glm::vec3> normals;
     std::vector<glm::vec2> texcoords;
     std::vector<glm::vec4> tangents;
+    // Empty unless some primitive has the attribute; then one entry per vertex (COLOR_0 as linear RGBA,
+    // multiplying the base colour, white where a primitive has none; TEXCOORD_1, zero where a primitive
+    // has none, or a copy of TEXCOORD_0 where its material reads set 1, which the loader warns about).
+    // Only TEXCOORD_0 and TEXCOORD_1 are read: a texture asking for another set reads set 0.
+    std::vector<glm::vec4> colors;
+    std::vector<glm::vec2> texcoords1;
 
     // Counter-clockwise seen from the side the shading normal points to (mirroring transforms are undone).
     std::vector<glm::uvec3> triangles;
@@ -153,6 +205,7 @@ struct Scene {
     std::vector<Material> materials;  // never empty: the glTF default material is always the last
     std::vector<Texture> textures;
     std::vector<PunctualLight> lights;
+    std::vector<Emitter> emitters;  // the area lights, in triangle order
     Environment environment;
     Camera camera;
 
@@ -163,7 +216,7 @@ struct Scene {
     LoadStats stats;
 };
 
-// Indices of the triangles whose material emits (emissive != 0): the scene's area lights.
+// The triangles of Scene::emitters, in order: the scene's area lights.
 std::vector<uint32_t> emissiveTriangles(const Scene& scene);
 
 }  // namespace rt::scene

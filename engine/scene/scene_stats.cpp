@@ -64,7 +64,12 @@ GpuFootprint gpuFootprint(const Scene& scene) {
     const uint64_t v = scene.positions.size();
     const uint64_t t = scene.triangles.size();
     GpuFootprint f;
-    const uint64_t vertexBuffers[] = {v * 16, v * 16, v * 8, scene.tangents.empty() ? 0 : v * 16};
+    const uint64_t vertexBuffers[] = {v * 16,
+                                      v * 16,
+                                      v * 8,
+                                      scene.tangents.empty() ? 0 : v * 16,
+                                      scene.colors.empty() ? 0 : v * 16,
+                                      scene.texcoords1.empty() ? 0 : v * 8};
     const uint64_t triangleBuffers[] = {t * 16, t * 4, t * 48};
     const uint64_t nodes = t > 0 ? 2 * t - 1 : 0;
     const uint64_t bvhBuffers[] = {nodes * 64, t * 32, t * 12 * 2};
@@ -104,6 +109,7 @@ std::string formatLoadStats(const Scene& scene) {
     out += "lights     " + std::to_string(s.punctualLightCount) + " punctual, " +
            withThousands(s.emissiveTriangleCount) + " emissive triangles; environment " +
            environmentText(scene.environment) + "\n";
+    if (!scene.environment.decision.empty()) out += "           " + scene.environment.decision + "\n";
     out += "bounds     " + vec(scene.boundsMin) + " .. " + vec(scene.boundsMax) + "\n";
     out += "camera     " + cameraText(scene.camera) + "\n";
     out += "gpu size   " + humanBytes(sceneGpuBytes(scene)) + " estimated\n";

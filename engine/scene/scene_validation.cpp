@@ -73,7 +73,9 @@ bool finite(const glm::vec3& v) {
 
 void checkArrays(const Scene& s, std::vector<std::string>& problems) {
     const size_t v = s.positions.size();
-    if (s.normals.size() != v || s.texcoords.size() != v || (!s.tangents.empty() && s.tangents.size() != v)) {
+    const auto optional = [v](size_t size) { return size == 0 || size == v; };
+    if (s.normals.size() != v || s.texcoords.size() != v || !optional(s.tangents.size()) ||
+        !optional(s.colors.size()) || !optional(s.texcoords1.size())) {
         problems.push_back("per-vertex arrays differ in length");
     }
     if (s.triangleMaterials.size() != s.triangles.size())
@@ -110,8 +112,9 @@ void checkMaterials(const Scene& s, std::vector<std::string>& problems) {
     const int32_t textures = static_cast<int32_t>(s.textures.size());
     for (size_t m = 0; m < s.materials.size(); ++m) {
         const Material& mat = s.materials[m];
-        for (int32_t t :
-             {mat.baseColorTexture, mat.metallicRoughnessTexture, mat.emissiveTexture, mat.normalTexture}) {
+        for (int32_t t : {mat.baseColorTexture, mat.metallicRoughnessTexture, mat.emissiveTexture,
+                          mat.normalTexture, mat.specularTexture, mat.specularColorTexture,
+                          mat.transmissionTexture}) {
             if (t != kNoTexture && (t < 0 || t >= textures)) {
                 problems.push_back("material " + std::to_string(m) + " names texture " + std::to_string(t));
             }
@@ -131,6 +134,27 @@ void checkMaterials(const Scene& s, std::vector<std::string>& problems) {
                                " has a normal texture but there are no tangents");
             return;
         }
+    }
+}
+
+// The GPU's light table trusts these: a triangle that exists, emits, has power and appears once.
+void checkEmitters(const Scene& s, std::vector<std::string>& problems) {
+    size_t bad = 0;
+    for (size_t i = 0; i < s.emitters.size(); ++i) {
+        const Emitter& e = s.emitters[i];
+        const std::string which = "emitter " + std::to_string(i);
+        if (e.triangle >= s.triangles.size()) {
+            report(problems, bad, which + " names triangle " + std::to_string(e.triangle) + " of " +
+                                      std::to_string(s.triangles.size()));
+            continue;
+        }
+        if (i > 0 && e.triangle <= s.emitters[i - 1].triangle)
+            report(problems, bad, which + " is out of triangle order");
+        if (!(e.power > 0.0f) || !std::isfinite(e.power))
+            report(problems, bad, which + " has power " + std::to_string(e.power));
+        if (!isEmissive(s.materials[s.triangleMaterials[e.triangle]]))
+            report(problems, bad, which + ": the material of triangle " + std::to_string(e.triangle) +
+                                      " does not emit");
     }
 }
 
@@ -161,6 +185,7 @@ std::vector<std::string> findSceneProblems(const Scene& scene) {
     checkTriangles(scene, problems);
     checkVertices(scene, problems);
     checkMaterials(scene, problems);
+    if (problems.empty()) checkEmitters(scene, problems);  // needs valid triangles and materials
     return problems;
 }
 

@@ -2,7 +2,9 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cstddef>
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
@@ -115,6 +117,13 @@ int GltfBuilder::addMaterial(const nlohmann::json& material) {
     return push("materials", material);
 }
 
+int GltfBuilder::addTexture(const std::vector<uint8_t>& png, const nlohmann::json& sampler) {
+    const int view = addBufferView(addBytes(png.data(), png.size()), png.size());
+    nlohmann::json texture = {{"source", push("images", {{"bufferView", view}, {"mimeType", "image/png"}})}};
+    if (!sampler.is_null()) texture["sampler"] = push("samplers", sampler);
+    return push("textures", texture);
+}
+
 nlohmann::json GltfBuilder::docWithBuffer(const std::string& uri) const {
     nlohmann::json doc = doc_;
     if (!bin_.empty() && !doc.contains("buffers")) {
@@ -181,6 +190,68 @@ std::string base64(const uint8_t* data, size_t size) {
         out += i + 2 < size ? kAlphabet[chunk & 63] : '=';
     }
     return out;
+}
+
+namespace {
+
+uint32_t crc32(const uint8_t* data, size_t size, uint32_t crc = 0) {
+    crc = ~crc;
+    for (size_t i = 0; i < size; ++i) {
+        crc ^= data[i];
+        for (int bit = 0; bit < 8; ++bit) crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
+    }
+    return ~crc;
+}
+
+void putBigEndian(std::vector<uint8_t>& out, uint32_t value) {
+    for (int shift = 24; shift >= 0; shift -= 8) out.push_back(static_cast<uint8_t>(value >> shift));
+}
+
+void putChunk(std::vector<uint8_t>& out, const char* type, const std::vector<uint8_t>& data) {
+    putBigEndian(out, static_cast<uint32_t>(data.size()));
+    std::vector<uint8_t> typed(type, type + 4);
+    typed.insert(typed.end(), data.begin(), data.end());
+    out.insert(out.end(), typed.begin(), typed.end());
+    putBigEndian(out, crc32(typed.data(), typed.size()));
+}
+
+}  // namespace
+
+std::vector<uint8_t> encodePng(uint32_t width, uint32_t height, const std::vector<uint8_t>& rgba) {
+    if (width == 0 || height == 0 || rgba.size() != size_t{width} * height * 4)
+        throw std::invalid_argument("encodePng: the pixels do not fill width x height");
+    // Scanlines with filter type 0, wrapped in zlib "stored" deflate blocks of at most 65535 bytes.
+    std::vector<uint8_t> raw;
+    for (uint32_t y = 0; y < height; ++y) {
+        raw.push_back(0);
+        raw.insert(raw.end(), rgba.begin() + size_t{y} * width * 4, rgba.begin() + size_t{y + 1} * width * 4);
+    }
+    std::vector<uint8_t> zlib = {0x78, 0x01};
+    for (size_t offset = 0; offset < raw.size(); offset += 65535) {
+        const size_t length = std::min<size_t>(65535, raw.size() - offset);
+        zlib.push_back(offset + length == raw.size() ? 1 : 0);
+        zlib.push_back(static_cast<uint8_t>(length));
+        zlib.push_back(static_cast<uint8_t>(length >> 8));
+        zlib.push_back(static_cast<uint8_t>(~length));
+        zlib.push_back(static_cast<uint8_t>(~length >> 8));
+        zlib.insert(zlib.end(), raw.begin() + static_cast<std::ptrdiff_t>(offset),
+                    raw.begin() + static_cast<std::ptrdiff_t>(offset + length));
+    }
+    uint32_t a = 1, b = 0;  // Adler-32
+    for (uint8_t byte : raw) {
+        a = (a + byte) % 65521;
+        b = (b + a) % 65521;
+    }
+    putBigEndian(zlib, (b << 16) | a);
+    std::vector<uint8_t> png = {0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A};
+    std::vector<uint8_t> header;
+    putBigEndian(header, width);
+    putBigEndian(header, height);
+    header.insert(header.end(), {8, 6, 0, 0, 0});  // 8-bit RGBA, deflate, no filter choice, no interlace
+    putChunk(png, "IHDR", header);
+    putChunk(png, "IDAT", zlib);
+    putChunk(png, "IEND", {});
+    return png;
 }
 
 TempDir::TempDir() {

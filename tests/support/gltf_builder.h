@@ -52,6 +52,9 @@ public:
     int addNode(const nlohmann::json& node);
     int addScene(const std::vector<int>& roots, bool makeDefault = true);
     int addMaterial(const nlohmann::json& material);
+    // An image (PNG bytes in a buffer view) and a texture using it, with its own sampler when one is given;
+    // returns the texture index.
+    int addTexture(const std::vector<uint8_t>& png, const nlohmann::json& sampler = nullptr);
 
     std::string gltfText() const;                                    // buffer 0 as a base64 data URI
     std::vector<uint8_t> glbBytes() const;                           // buffer 0 as the BIN chunk
@@ -68,6 +71,10 @@ private:
 };
 
 std::string base64(const uint8_t* data, size_t size);
+
+// A PNG of width x height RGBA8 pixels (first row first), stored without compression: fixtures state
+// their texels in code instead of carrying image files.
+std::vector<uint8_t> encodePng(uint32_t width, uint32_t height, const std::vector<uint8_t>& rgba);
 
 // A fresh directory under the system temp directory, removed with its contents on destruction.
 class TempDir {

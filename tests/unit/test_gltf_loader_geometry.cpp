@@ -283,6 +283,62 @@ TEST(GltfLoaderGeometry, MorphTargetsApplyTheNodeWeightsElseTheMeshWeights) {
     EXPECT_NEAR(corner(scene, 1, 0).z, 2.0f, 1e-6f);
 }
 
+TEST(GltfLoaderGeometry, VertexColoursAreReadInEveryAllowedEncoding) {
+    GltfBuilder b;
+    const int pos = b.addVec3(kTriangle);
+    const int rgb = b.addVec3({{1, 0, 0}, {0, 1, 0}, {0, 0, 2}});  // 2 is beyond glTF's range: 1
+    const uint8_t bytes[] = {255, 0, 0, 255, 0, 255, 0, 128, 0, 0, 255, 0};
+    const int rgba8 = b.addAccessor(b.addBufferView(b.addBytes(bytes, sizeof bytes), sizeof bytes),
+                                    rt::test::kUnsignedByte, 3, "VEC4", 0, /* normalized = */ true);
+    const uint16_t shorts[] = {65535, 0, 0, 65535, 0, 32768, 0, 65535, 0, 0, 65535, 0};
+    const int rgba16 = b.addAccessor(b.addBufferView(b.addBytes(shorts, sizeof shorts), sizeof shorts),
+                                     rt::test::kUnsignedShort, 3, "VEC4", 0, /* normalized = */ true);
+    const int uv1 = b.addVec2({{0.25f, 0.5f}, {1, 0}, {0, 1}});
+    // Primitive 0 has neither COLOR_0 nor TEXCOORD_1: white and (0, 0) stand in once others have them.
+    const int mesh =
+        b.addMesh({GltfBuilder::primitive({{"POSITION", pos}}),
+                   GltfBuilder::primitive({{"POSITION", pos}, {"COLOR_0", rgb}, {"TEXCOORD_1", uv1}}),
+                   GltfBuilder::primitive({{"POSITION", pos}, {"COLOR_0", rgba8}}),
+                   GltfBuilder::primitive({{"POSITION", pos}, {"COLOR_0", rgba16}})});
+    b.addScene({b.addNode({{"mesh", mesh}})});
+    const Scene scene = loadBuilt(b);
+    EXPECT_TRUE(scene.warnings.size() == 1) << "only the default-environment note";
+    ASSERT_EQ(scene.triangles.size(), 4u);
+    ASSERT_EQ(scene.colors.size(), scene.positions.size());
+    ASSERT_EQ(scene.texcoords1.size(), scene.positions.size());
+    auto colour = [&](size_t t, int c) { return scene.colors[scene.triangles[t][c]]; };
+    for (int c = 0; c < 3; ++c) EXPECT_EQ(colour(0, c), glm::vec4(1.0f));
+    EXPECT_EQ(colour(1, 0), glm::vec4(1, 0, 0, 1));
+    EXPECT_EQ(colour(1, 2), glm::vec4(0, 0, 1, 1));
+    EXPECT_EQ(colour(2, 1), glm::vec4(0, 1, 0, 128 / 255.0f));
+    EXPECT_EQ(colour(2, 2), glm::vec4(0, 0, 1, 0));
+    EXPECT_EQ(colour(3, 1), glm::vec4(0, 32768 / 65535.0f, 0, 1));
+    EXPECT_EQ(scene.texcoords1[scene.triangles[0].x], glm::vec2(0.0f));
+    EXPECT_EQ(scene.texcoords1[scene.triangles[1].x], glm::vec2(0.25f, 0.5f));
+    EXPECT_EQ(scene.texcoords1[scene.triangles[3].y], glm::vec2(0.0f));
+}
+
+TEST(GltfLoaderGeometry, ColoursInOtherEncodingsWarn) {
+    GltfBuilder b;
+    const int pos = b.addVec3(kTriangle);
+    const uint8_t bytes[] = {255, 0, 0, 0, 0, 255, 0, 0, 0, 0, 51, 0};
+    const int raw = b.addAccessor(b.addBufferView(b.addBytes(bytes, sizeof bytes), sizeof bytes, 4),
+                                  rt::test::kUnsignedByte, 3, "VEC3");  // forgot "normalized"
+    const int twoComponents = b.addVec2({{1, 1}, {1, 1}, {1, 1}});
+    const int mesh = b.addMesh({GltfBuilder::primitive({{"POSITION", pos}, {"COLOR_0", raw}}),
+                                GltfBuilder::primitive({{"POSITION", pos}, {"COLOR_0", twoComponents}})});
+    b.addScene({b.addNode({{"mesh", mesh}})});
+    const Scene scene = loadBuilt(b);
+    EXPECT_TRUE(hasWarning(scene, "mesh 0, primitive 0, accessor 1: COLOR_0 of unsigned integers is not "
+                                  "marked normalized; read as normalized"));
+    EXPECT_TRUE(hasWarning(scene, "mesh 0, primitive 1, accessor 2: COLOR_0 must be VEC3 or VEC4"));
+    ASSERT_EQ(scene.colors.size(), 6u);
+    EXPECT_NEAR(scene.colors[scene.triangles[0].z].b, 0.2f, 1e-6f);
+    EXPECT_EQ(scene.colors[scene.triangles[0].y], glm::vec4(0, 1, 0, 1));
+    EXPECT_EQ(scene.colors[scene.triangles[1].x], glm::vec4(1.0f)) << "ignored: white";
+    EXPECT_TRUE(loadBuilt(oneTriangleUnder(json::object())).colors.empty()) << "no colours, no array";
+}
+
 TEST(GltfLoaderGeometry, NanPositionsDropTheirTrianglesWithOneWarning) {
     const float nan = std::numeric_limits<float>::quiet_NaN();
     GltfBuilder b;

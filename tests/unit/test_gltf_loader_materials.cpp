@@ -88,8 +88,13 @@ TEST(GltfLoaderMaterials, FactorsAlphaAndEmissiveStrengthConvert) {
     EXPECT_TRUE(scene.materials[1].isDefault);
     EXPECT_EQ(emissiveTriangles(scene), (std::vector<uint32_t>{0, 1}));
     EXPECT_EQ(scene.stats.emissiveTriangleCount, 2u);
-    EXPECT_FALSE(scene.environment.isDefault) << "emissive triangles light the scene";
-    EXPECT_EQ(scene.environment.radiance, glm::vec3(0.0f));
+    // Area 0.5 each, mean radiance (4 + 2 + 0) / 3.
+    EXPECT_NEAR(scene.emitters[0].power, 0.5f * 3.14159265f * 2.0f, 1e-5f);
+    EXPECT_TRUE(scene.environment.isDefault) << "a lone lamp lights nothing but itself";
+    EXPECT_NE(scene.environment.decision.find("the emitters are too weak to light the scene: 2 emissive "
+                                              "triangles emit 6.28 W"),
+              std::string::npos)
+        << scene.environment.decision;
 }
 
 TEST(GltfLoaderMaterials, BlendIsKeptAndUnknownModesWarn) {
@@ -200,12 +205,138 @@ TEST(GltfLoaderMaterials, ANormalMapBringsTangentsThatFollowMirroring) {
     }
 }
 
-TEST(GltfLoaderMaterials, OtherTexCoordSetsWarn) {
+TEST(GltfLoaderMaterials, EachSlotKeepsItsTexCoordAndTextureTransform) {
+    GltfBuilder b = quadWith({});
+    const int tex = addImage(b, logoPng());
+    const json transform = {{"offset", {0.5, -0.25}}, {"rotation", 1.5707963}, {"scale", {2, 3}}};
+    b.json()["materials"][0] = {
+        {"pbrMetallicRoughness",
+         {{"baseColorTexture", {{"index", tex}, {"extensions", {{"KHR_texture_transform", transform}}}}},
+          {"metallicRoughnessTexture", {{"index", tex}, {"texCoord", 1}}}}},
+        {"emissiveFactor", {1, 1, 1}},
+        {"emissiveTexture",
+         {{"index", tex},
+          {"texCoord", 1},
+          {"extensions", {{"KHR_texture_transform", {{"texCoord", 0}}}}}}}};  // the extension's wins
+    b.json()["extensionsUsed"] = {"KHR_texture_transform"};
+    b.json()["extensionsRequired"] = {"KHR_texture_transform"};
+    b.json()["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_1"] =
+        b.addVec2(std::vector<glm::vec2>(4, glm::vec2(0.5f)));
+    const Scene scene = loadBuilt(b);
+    EXPECT_FALSE(hasWarning(scene, "KHR_texture_transform")) << "required and rendered: no warning";
+    const Material& m = scene.materials[0];
+    EXPECT_EQ(m.baseColorUv.offset, glm::vec2(0.5f, -0.25f));
+    EXPECT_FLOAT_EQ(m.baseColorUv.rotation, 1.5707963f);
+    EXPECT_EQ(m.baseColorUv.scale, glm::vec2(2.0f, 3.0f));
+    EXPECT_EQ(m.baseColorUv.texCoord, 0u);
+    // T * R * S: (1, 0) scaled to (2, 0), turned a quarter (rotation = [cos sin; -sin cos]) to (0, -2),
+    // then offset.
+    const glm::vec2 moved = m.baseColorUv.apply({1.0f, 0.0f});
+    EXPECT_NEAR(moved.x, 0.5f, 1e-6f);
+    EXPECT_NEAR(moved.y, -2.25f, 1e-6f);
+    EXPECT_EQ(m.metallicRoughnessUv.texCoord, 1u);
+    EXPECT_TRUE(m.metallicRoughnessUv.isIdentity());
+    EXPECT_EQ(m.emissiveUv.texCoord, 0u);
+    EXPECT_TRUE(m.normalUv.isIdentity());
+    ASSERT_EQ(scene.texcoords1.size(), scene.positions.size());
+}
+
+TEST(GltfLoaderMaterials, ASetThePrimitiveLacksWarnsAndReadsSetZero) {
     GltfBuilder b = quadWith({});
     const int tex = addImage(b, logoPng());
     b.json()["materials"][0] = {
-        {"pbrMetallicRoughness", {{"baseColorTexture", {{"index", tex}, {"texCoord", 1}}}}}};
-    EXPECT_TRUE(hasWarning(loadBuilt(b), "baseColorTexture: texCoord 1 is not supported; TEXCOORD_0 used"));
+        {"pbrMetallicRoughness", {{"baseColorTexture", {{"index", tex}, {"texCoord", 1}}}}},
+        {"emissiveTexture", {{"index", tex}, {"texCoord", 2}}}};
+    const Scene scene = loadBuilt(b);
+    EXPECT_TRUE(hasWarning(scene, "mesh 0, primitive 0: the material's baseColorTexture reads TEXCOORD_1, "
+                                  "which the primitive lacks; TEXCOORD_0 used"));
+    EXPECT_TRUE(hasWarning(scene, "material 0, emissiveTexture: texCoord 2 is not supported (only sets 0 and "
+                                  "1 are read); TEXCOORD_0 used"));
+    EXPECT_EQ(scene.materials[0].baseColorUv.texCoord, 1u);
+    EXPECT_EQ(scene.materials[0].emissiveUv.texCoord, 0u);
+    EXPECT_EQ(scene.texcoords1, scene.texcoords) << "set 0 stands in for the missing set";
+    EXPECT_FALSE(hasWarning(scene, "is not supported; TEXCOORD_0 used")) << "the old refusal is gone";
+}
+
+TEST(GltfLoaderMaterials, SpecularTransmissionIorVolumeAndUnlitAreRead) {
+    GltfBuilder b = quadWith({});
+    const int tex = addImage(b, logoPng());
+    b.json()["materials"][0] = {
+        {"extensions",
+         {{"KHR_materials_specular",
+           {{"specularFactor", 0.25},
+            {"specularColorFactor", {1.5, 0.5, 0.25}},
+            {"specularTexture", {{"index", tex}}},
+            {"specularColorTexture",
+             {{"index", tex}, {"extensions", {{"KHR_texture_transform", {{"scale", {4, 4}}}}}}}}}},
+          {"KHR_materials_transmission",
+           {{"transmissionFactor", 0.75}, {"transmissionTexture", {{"index", tex}}}}},
+          {"KHR_materials_ior", {{"ior", 1.33}}},
+          {"KHR_materials_volume", {{"thicknessFactor", 0.1}}},
+          {"KHR_materials_unlit", json::object()}}}};
+    b.addMaterial(
+        {{"extensions", {{"KHR_materials_volume", json::object()}, {"KHR_materials_ior", {{"ior", 0}}}}}});
+    b.json()["meshes"][0]["primitives"].push_back(b.json()["meshes"][0]["primitives"][0]);
+    b.json()["meshes"][0]["primitives"][1]["material"] = 1;
+    b.json()["extensionsUsed"] = {"KHR_materials_specular", "KHR_materials_transmission", "KHR_materials_ior",
+                                  "KHR_materials_volume", "KHR_materials_unlit"};
+    const Scene scene = loadBuilt(b);
+    EXPECT_FALSE(hasWarning(scene, "extension")) << "all five are rendered";
+    const Material& m = scene.materials[0];
+    EXPECT_FLOAT_EQ(m.specularFactor, 0.25f);
+    EXPECT_EQ(m.specularColorFactor, glm::vec3(1.5f, 0.5f, 0.25f)) << "the colour factor may exceed 1";
+    ASSERT_NE(m.specularTexture, kNoTexture);
+    ASSERT_NE(m.specularColorTexture, kNoTexture);
+    EXPECT_EQ(scene.textures[static_cast<size_t>(m.specularTexture)].colorSpace, ColorSpace::Linear);
+    EXPECT_EQ(scene.textures[static_cast<size_t>(m.specularColorTexture)].colorSpace, ColorSpace::Srgb);
+    EXPECT_EQ(m.specularColorUv.scale, glm::vec2(4.0f));
+    EXPECT_FLOAT_EQ(m.transmission, 0.75f);
+    ASSERT_NE(m.transmissionTexture, kNoTexture);
+    EXPECT_EQ(scene.textures[static_cast<size_t>(m.transmissionTexture)].colorSpace, ColorSpace::Linear);
+    EXPECT_FLOAT_EQ(m.ior, 1.33f);
+    EXPECT_FALSE(m.thinWalled) << "thicknessFactor 0.1";
+    EXPECT_TRUE(m.unlit);
+    const Material& thin = scene.materials[1];
+    EXPECT_TRUE(thin.thinWalled) << "KHR_materials_volume without a thickness";
+    EXPECT_EQ(thin.ior, 0.0f) << "the schema's one value below 1";
+    EXPECT_FALSE(thin.unlit);
+    const Material& plain = scene.materials[2];  // the glTF default: the extensions' defaults
+    EXPECT_EQ(plain.specularFactor, 1.0f);
+    EXPECT_EQ(plain.specularColorFactor, glm::vec3(1.0f));
+    EXPECT_EQ(plain.transmission, 0.0f);
+    EXPECT_EQ(plain.ior, 1.5f);
+    EXPECT_TRUE(plain.thinWalled);
+}
+
+TEST(GltfLoaderMaterials, MalformedExtensionValuesAreErrorsNamingTheirPlace) {
+    struct Case {
+        json extensions;
+        const char* error;
+    };
+    const Case cases[] = {
+        {{{"KHR_materials_specular", {{"specularFactor", "high"}}}},
+         "material 0, KHR_materials_specular: specularFactor is not a number"},
+        {{{"KHR_materials_specular", {{"specularColorFactor", {1, 1}}}}},
+         "KHR_materials_specular: specularColorFactor has 2 numbers, expected 3"},
+        {{{"KHR_materials_transmission", {{"transmissionTexture", {{"index", -1}}}}}},
+         "KHR_materials_transmission, transmissionTexture: index -1 is not a valid index"},
+        {{{"KHR_materials_ior", {{"ior", "dense"}}}}, "material 0, KHR_materials_ior: ior is not a number"},
+        {{{"KHR_materials_specular", {{"specularTexture", {{"index", 7}}}}}},
+         "material 0, specularTexture: texture 7 does not exist"},
+    };
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.error);
+        GltfBuilder b = quadWith({{"extensions", c.extensions}});
+        EXPECT_NE(loadError(b).find(c.error), std::string::npos) << loadError(b);
+    }
+    GltfBuilder transform = quadWith({});
+    const int tex = addImage(transform, logoPng());
+    transform.json()["materials"][0] = {
+        {"normalTexture", {{"index", tex}, {"extensions", {{"KHR_texture_transform", {{"offset", {1}}}}}}}}};
+    EXPECT_NE(loadError(transform).find("material 0, normalTexture, KHR_texture_transform: offset must be an "
+                                        "array of 2 numbers"),
+              std::string::npos)
+        << loadError(transform);
 }
 
 TEST(GltfLoaderMaterials, BadMaterialReferencesAreErrors) {
@@ -259,6 +390,8 @@ TEST(GltfLoaderLights, PunctualLightsArePlacedByTheirNodes) {
     EXPECT_EQ(scene.lights[2].direction, glm::vec3(0, 0, -1));
     EXPECT_EQ(scene.lights[2].intensity, glm::vec3(3.0f));
     EXPECT_FALSE(scene.environment.isDefault);
+    EXPECT_EQ(scene.environment.decision,
+              "3 punctual lights light the scene: no environment (--env adds one)");
 }
 
 TEST(GltfLoaderLights, BadLightReferencesAndConesAreHandled) {
@@ -296,6 +429,84 @@ TEST(GltfLoaderLights, EnvironmentOptionsReplaceTheDefault) {
     rt::test::writeFile(dir / "sky.png", std::string("x"));
     map.envMap = dir / "sky.png";
     EXPECT_NE(loadError(b, map).find("an environment map must be an .exr file"), std::string::npos);
+}
+
+// A floor and a wall meeting at a right angle, 2 m each way, the wall facing the floor: what a model's
+// emissive parts light is mostly the rest of the model. The wall has material 0, the floor material 1
+// (grey).
+GltfBuilder wallOverFloor(const json& wallMaterial) {
+    GltfBuilder b;
+    const int wallPos = b.addVec3({{0, 0, 0}, {2, 0, 0}, {2, 2, 0}, {0, 2, 0}}, true);
+    const int wallUv = b.addVec2({{0, 1}, {1, 1}, {1, 0}, {0, 0}});  // v = 0 at the top
+    const int floorPos = b.addVec3({{0, 0, 0}, {0, 0, 2}, {2, 0, 2}, {2, 0, 0}}, true);
+    b.addMaterial(wallMaterial);
+    b.addMaterial(
+        {{"pbrMetallicRoughness", {{"baseColorFactor", {0.5, 0.5, 0.5, 1}}, {"metallicFactor", 0}}}});
+    const int indices = b.addIndices(kQuadIndices);
+    const int mesh =
+        b.addMesh({GltfBuilder::primitive({{"POSITION", wallPos}, {"TEXCOORD_0", wallUv}}, indices, 0),
+                   GltfBuilder::primitive({{"POSITION", floorPos}}, indices, 1)});
+    b.addScene({b.addNode({{"mesh", mesh}})});
+    return b;
+}
+
+// DamagedHelmet's case, which used to turn the default environment off: emissiveFactor 1 and an emissive
+// texture black but for two texels (decals 0.44 m above the floor, facing it).
+TEST(GltfLoaderLights, DecalsOnAnEmissiveTextureLeaveTheDefaultEnvironmentOn) {
+    GltfBuilder b = wallOverFloor(json::object());
+    std::vector<uint8_t> texels(16 * 16 * 4, 0);
+    for (int x : {7, 8}) {
+        uint8_t* p = &texels[static_cast<size_t>((12 * 16 + x) * 4)];
+        p[0] = p[1] = p[2] = p[3] = 255;
+    }
+    const int tex = b.addTexture(rt::test::encodePng(16, 16, texels));
+    b.json()["materials"][0] = {{"emissiveFactor", {1, 1, 1}}, {"emissiveTexture", {{"index", tex}}}};
+    const Scene scene = loadBuilt(b);
+    ASSERT_EQ(scene.emitters.size(), 1u) << "the triangle under the decals; the other one is black";
+    EXPECT_NEAR(scene.emitters[0].power, 4.0f * 3.14159265f * 2.0f / 256.0f, 1e-5f) << "2 texels of 256";
+    EXPECT_TRUE(scene.environment.isDefault);
+    EXPECT_EQ(scene.environment.radiance, glm::vec3(1.0f));
+    const std::string& why = scene.environment.decision;
+    EXPECT_NE(why.find("the emitters are too weak to light the scene: 1 emissive triangle emits 0.0982 W and "
+                       "gives the surfaces a mean irradiance 0.00099 times the default environment's"),
+              std::string::npos)
+        << why;
+    EXPECT_NE(why.find("(threshold 0.01); a constant white environment (radiance 1) lights it"),
+              std::string::npos)
+        << why;
+    EXPECT_TRUE(hasWarning(scene, why)) << "the default environment is announced";
+}
+
+TEST(GltfLoaderLights, AWallThatGlowsAllOverLightsTheFloorItFaces) {
+    const Scene scene = loadBuilt(wallOverFloor({{"emissiveFactor", {1, 1, 1}}}));
+    EXPECT_EQ(scene.emitters.size(), 2u);
+    EXPECT_FALSE(scene.environment.isDefault);
+    EXPECT_EQ(scene.environment.radiance, glm::vec3(0.0f));
+    EXPECT_NE(
+        scene.environment.decision.find("the scene is lit by its emitters: 2 emissive triangles emit 12.6 W "
+                                        "and give the surfaces a mean irradiance 0.0952 times"),
+        std::string::npos)
+        << scene.environment.decision;
+}
+
+TEST(GltfLoaderLights, EnvNoneIsBlackAndEveryOverrideSaysWhy) {
+    const GltfBuilder b = quadWith({});
+    LoadOptions none;
+    none.envNone = true;
+    none.envColor = glm::vec3(2.0f);  // none wins
+    const Scene black = loadBuilt(b, none);
+    EXPECT_FALSE(black.environment.isDefault);
+    EXPECT_EQ(black.environment.radiance, glm::vec3(0.0f));
+    EXPECT_FALSE(black.environment.equirectMap.has_value());
+    EXPECT_EQ(black.environment.decision, "--env none: no environment, misses are black");
+    EXPECT_FALSE(hasWarning(black, "environment"));
+    LoadOptions colour;
+    colour.envColor = glm::vec3(0.5f, 0.25f, 0.125f);
+    EXPECT_EQ(loadBuilt(b, colour).environment.decision,
+              "--env (0.5, 0.25, 0.125) replaces the default rule");
+    const Scene lamp = loadBuilt(wallOverFloor({{"emissiveFactor", {1, 1, 1}}}), colour);
+    EXPECT_EQ(lamp.environment.radiance, colour.envColor) << "--env also wins over a scene's own light";
+    EXPECT_TRUE(loadBuilt(b).environment.decision.starts_with("no emissive triangle and no punctual light"));
 }
 
 }  // namespace

@@ -86,6 +86,46 @@ TEST(SceneValidation, BrokenInvariantsAreFound) {
               "")
         << "a normal map needs tangents";
     EXPECT_NE(problemWith([](Scene& s) { s.materials.clear(); }), "");
+    EXPECT_NE(problemWith([](Scene& s) { s.colors.resize(2); }), "") << "colours: none or one per vertex";
+    EXPECT_NE(problemWith([](Scene& s) { s.texcoords1.resize(4); }), "");
+    EXPECT_NE(problemWith([](Scene& s) { s.materials[0].transmissionTexture = 2; }), "");
+    EXPECT_NE(problemWith([](Scene& s) { s.materials[0].specularColorTexture = 0; }), "");
+}
+
+TEST(SceneValidation, OptionalVertexArraysMayBeEmptyOrFull) {
+    Scene s = tinyScene();
+    s.colors.assign(3, glm::vec4(1.0f));
+    s.texcoords1.assign(3, glm::vec2(0.0f));
+    EXPECT_TRUE(findSceneProblems(s).empty());
+}
+
+// The light table uploaded for the path tracer trusts these.
+TEST(SceneValidation, EmittersMustNameEmissiveTrianglesInOrderWithPower) {
+    auto emitting = [] {
+        Scene s = tinyScene();
+        s.positions.push_back({1, 1, 0});
+        s.normals.push_back({0, 0, 1});
+        s.texcoords.push_back({1, 1});
+        s.triangles.push_back({1, 3, 2});
+        s.triangleMaterials.push_back(0);
+        s.materials[0].emissive = glm::vec3(1.0f);
+        s.emitters = {{0, 1.5f}, {1, 1.5f}};
+        return s;
+    };
+    EXPECT_TRUE(findSceneProblems(emitting()).empty());
+    auto problemWith = [&](auto mutate) {
+        Scene s = emitting();
+        mutate(s);
+        std::vector<std::string> problems = findSceneProblems(s);
+        return problems.empty() ? std::string() : problems.front();
+    };
+    EXPECT_EQ(problemWith([](Scene& s) { s.emitters[1].triangle = 5; }), "emitter 1 names triangle 5 of 2");
+    EXPECT_EQ(problemWith([](Scene& s) { std::swap(s.emitters[0], s.emitters[1]); }),
+              "emitter 1 is out of triangle order");
+    EXPECT_EQ(problemWith([](Scene& s) { s.emitters[0].power = 0.0f; }), "emitter 0 has power 0.000000");
+    EXPECT_EQ(problemWith([](Scene& s) { s.emitters[0].power = std::nanf(""); }), "emitter 0 has power nan");
+    EXPECT_EQ(problemWith([](Scene& s) { s.materials[0].emissive = glm::vec3(0.0f); }),
+              "emitter 0: the material of triangle 0 does not emit");
 }
 
 }  // namespace
