@@ -9,8 +9,8 @@ namespace rt {
 
 class PtAccumulatePass {
 public:
-    PtAccumulatePass(const Context& ctx, const PtLayouts& layouts)
-        : kernel_(ctx, layouts, "pt/pt_accumulate", sizeof(gpu::PtPush)) {}
+    PtAccumulatePass(const Context& ctx, const PtLayouts& layouts, uint32_t features)
+        : kernel_(ctx, layouts, "pt/pt_accumulate", sizeof(gpu::PtPush), features) {}
     // Scope "accumulate".
     void record(CommandRecorder& rec, const PtSets& sets, const gpu::PtPush& push, uint32_t pixelCount) const {
         kernel_.record(rec, sets, &push, std::min(pixelCount, push.pathCount), "accumulate");

@@ -7,8 +7,8 @@ namespace rt {
 
 class PtGeneratePass {
 public:
-    PtGeneratePass(const Context& ctx, const PtLayouts& layouts)
-        : kernel_(ctx, layouts, "pt/pt_generate", sizeof(gpu::PtPush)) {}
+    PtGeneratePass(const Context& ctx, const PtLayouts& layouts, uint32_t features)
+        : kernel_(ctx, layouts, "pt/pt_generate", sizeof(gpu::PtPush), features) {}
     // Scope "generate".
     void record(CommandRecorder& rec, const PtSets& sets, const gpu::PtPush& push) const {
         kernel_.record(rec, sets, &push, push.pathCount, "generate");

@@ -16,8 +16,9 @@ PtLayouts::PtLayouts(const Context& ctx)
       scene_(ctx, ptSceneBindings(), "pt/scene-layout"),
       frame_(ctx, ptFrameBindings(), "pt/frame-layout") {}
 
-PtKernel::PtKernel(const Context& ctx, const PtLayouts& layouts, const std::string& shader, uint32_t pushBytes)
-    : pipeline_(ctx, PipelineDesc{shader, gpu::kPtWorkgroupSize, pushBytes, {}, layouts.all()}) {}
+PtKernel::PtKernel(const Context& ctx, const PtLayouts& layouts, const std::string& shader, uint32_t pushBytes,
+                   uint32_t features)
+    : pipeline_(ctx, PipelineDesc{shader, gpu::kPtWorkgroupSize, pushBytes, {features}, layouts.all()}) {}
 
 void PtKernel::bind(CommandRecorder& rec, const PtSets& sets, const void* push) const {
     rec.bind(pipeline_);

@@ -42,7 +42,9 @@ struct PtSets {
 
 class PtKernel {
 public:
-    PtKernel(const Context& ctx, const PtLayouts& layouts, const std::string& shader, uint32_t pushBytes);
+    // `features`: the scene's gpu::kPtFeature* mask, specialization constant 2.
+    PtKernel(const Context& ctx, const PtLayouts& layouts, const std::string& shader, uint32_t pushBytes,
+             uint32_t features);
     // One scope `scopeName` around one dispatch of `threads` invocations.
     void record(CommandRecorder& rec, const PtSets& sets, const void* push, uint64_t threads,
                 const char* scopeName) const;

@@ -7,8 +7,8 @@ namespace rt {
 
 class PtResolvePass {
 public:
-    PtResolvePass(const Context& ctx, const PtLayouts& layouts)
-        : kernel_(ctx, layouts, "pt/pt_resolve", sizeof(gpu::PtResolvePush)) {}
+    PtResolvePass(const Context& ctx, const PtLayouts& layouts, uint32_t features)
+        : kernel_(ctx, layouts, "pt/pt_resolve", sizeof(gpu::PtResolvePush), features) {}
     // Scope "resolve".
     void record(CommandRecorder& rec, const PtSets& sets, const gpu::PtResolvePush& push, uint32_t pixelCount) const {
         kernel_.record(rec, sets, &push, pixelCount, "resolve");

@@ -9,8 +9,8 @@ namespace rt {
 
 class PtShadePass {
 public:
-    PtShadePass(const Context& ctx, const PtLayouts& layouts)
-        : kernel_(ctx, layouts, "pt/pt_shade", sizeof(gpu::PtPush)) {}
+    PtShadePass(const Context& ctx, const PtLayouts& layouts, uint32_t features)
+        : kernel_(ctx, layouts, "pt/pt_shade", sizeof(gpu::PtPush), features) {}
     // sets.rays: the queue just traced. Scope "shade".
     void record(CommandRecorder& rec, const PtSets& sets, const gpu::PtPush& push, const Buffer& args) const {
         kernel_.recordIndirect(rec, sets, &push, args, gpu::kPtArgsShade * 4, "shade");

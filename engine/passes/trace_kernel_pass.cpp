@@ -72,12 +72,10 @@ TraceKernelPass::TraceKernelPass(const Context& ctx, const std::string& shader, 
     options_.workgroupSize = workgroup;
     std::vector<VkDescriptorSetLayout> setLayouts = {layoutSet_.layout(), rayLayoutSet_.layout()};
     setLayouts.insert(setLayouts.end(), extraSetLayouts.begin(), extraSetLayouts.end());
-    pipeline_ = ComputePipeline(ctx, PipelineDesc{shader,
-                                                  workgroup,
-                                                  sizeof(gpu::TracePush),
-                                                  {memoryEntries, options.statistics ? 1u : 0u, options.loop,
-                                                   std::max(packetRegisters, 1u)},
-                                                  setLayouts});
+    std::vector<uint32_t> specConstants = {memoryEntries, options.statistics ? 1u : 0u, options.loop,
+                                           std::max(packetRegisters, 1u)};
+    specConstants.insert(specConstants.end(), options.kernelSpecConstants.begin(), options.kernelSpecConstants.end());
+    pipeline_ = ComputePipeline(ctx, PipelineDesc{shader, workgroup, sizeof(gpu::TracePush), specConstants, setLayouts});
 }
 
 gpu::TracePush TraceKernelPass::makePush(CommandRecorder& rec, const TraceGeometryView& geometry,

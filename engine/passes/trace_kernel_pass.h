@@ -39,6 +39,9 @@ struct TracePassOptions {
     bool statistics = false;            // per-ray and per-subgroup counters; off = no counting code at all
     // Halved (down to the subgroup size) until the shared-memory part of the stack fits the device.
     uint32_t workgroupSize = gpu::kTraceWorkgroupSize;
+    // Specialization constants of a kernel built on lib/traverse.glsl, ids 6, 7, ... (the path tracer's
+    // feature mask, shared/pt.h).
+    std::vector<uint32_t> kernelSpecConstants;
 };
 
 // The part of a TraceGeometry that a trace pass reads (engine/trace/trace_geometry.h makes one).

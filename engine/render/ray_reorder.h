@@ -7,6 +7,7 @@
 #include <vulkan/vulkan.h>
 
 #include <cstdint>
+#include <glm/glm.hpp>
 
 namespace rt {
 
@@ -23,6 +24,8 @@ struct RayQueueView {
     uint32_t capacity = 0;
     uint32_t bounce = 0;
     bool shadow = false;
+    glm::vec3 sceneMin{0.0f};  // the scene's bounds, for the hash's origin grid
+    glm::vec3 sceneMax{0.0f};
 };
 
 class RayReorder {

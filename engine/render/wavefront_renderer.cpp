@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cstddef>
 #include <cstdio>
+#include <map>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -160,37 +162,45 @@ uint64_t PathTracerStats::raysTraced() const {
     return sum;
 }
 
+// The pipelines of one feature mask (shared/pt.h: each scene gets the code of what it uses).
+struct PtPipelines {
+    PtGeneratePass generate;
+    PtShadePass shade;
+    PtAccumulatePass accumulate;
+    PtResolvePass resolve;
+    PtExtendPass extend;
+    PtShadowPass shadow;
+
+    PtPipelines(const Context& ctx, const PtLayouts& layouts, uint32_t features, const TracePassOptions& trace)
+        : generate(ctx, layouts, features),
+          shade(ctx, layouts, features),
+          accumulate(ctx, layouts, features),
+          resolve(ctx, layouts, features),
+          extend(ctx, layouts, trace),
+          shadow(ctx, layouts, trace) {}
+};
+
 struct WavefrontRenderer::Impl {
     const Context& ctx;
     LbvhBuilder builder;
     TraceGatherPass gather;
     PtLayouts layouts;
-    PtGeneratePass generate;
     PtQueueArgsPass queueArgs;
-    PtShadePass shade;
-    PtAccumulatePass accumulate;
-    PtResolvePass resolve;
-    // Built on first use: their stack size depends on the tree's depth bound.
-    std::optional<PtExtendPass> extend;
-    std::optional<PtShadowPass> shadow;
+    // Built on first use per feature mask; the trace kernels' stack size depends on the tree's depth bound.
+    std::map<uint32_t, std::unique_ptr<PtPipelines>> pipelines;
 
     Impl(const Context& c, const BuildOptions& options)
-        : ctx(c),
-          builder(c, options),
-          gather(c),
-          layouts(c),
-          generate(c, layouts),
-          queueArgs(c),
-          shade(c, layouts),
-          accumulate(c, layouts),
-          resolve(c, layouts) {}
+        : ctx(c), builder(c, options), gather(c), layouts(c), queueArgs(c) {}
 
-    void ensureTracePasses(uint32_t stackNeed) {
-        if (extend && extend->options().stackEntries >= stackNeed) return;
-        TracePassOptions options;
-        options.stackEntries = std::max(kDefaultTraceStackEntries, stackNeed);
-        extend.emplace(ctx, layouts, options);
-        shadow.emplace(ctx, layouts, options);
+    PtPipelines& pipelinesFor(uint32_t features, uint32_t stackNeed) {
+        std::unique_ptr<PtPipelines>& p = pipelines[features];
+        if (!p || p->extend.options().stackEntries < stackNeed) {
+            TracePassOptions trace;
+            trace.stackEntries = std::max(kDefaultTraceStackEntries, stackNeed);
+            trace.kernelSpecConstants = {features};
+            p = std::make_unique<PtPipelines>(ctx, layouts, features, trace);
+        }
+        return *p;
     }
 };
 
@@ -256,7 +266,9 @@ PathTracerOutput WavefrontRenderer::render(const scene::Scene& scene, const Rgba
     TraceGeometry traceGeometry(ctx, rec, im.gather, gpuBvh);
     rec.submitAndWait(times);
     const uint32_t stackNeed = traceGeometry.view().stackEntries;
-    im.ensureTracePasses(stackNeed);
+    const uint32_t features = sceneData.features() | (settings.nextEventEstimation ? gpu::kPtFeatureNee : 0u) |
+                              (settings.aovs ? gpu::kPtFeatureAovs : 0u);
+    PtPipelines& pp = im.pipelinesFor(features, stackNeed);
 
     const auto pixels = static_cast<uint32_t>(uint64_t{settings.width} * settings.height);
     const uint64_t totalPaths = uint64_t{pixels} * settings.samplesPerPixel;
@@ -271,7 +283,7 @@ PathTracerOutput WavefrontRenderer::render(const scene::Scene& scene, const Rgba
     frame.samplesPerPixel = settings.samplesPerPixel;
     frame.seed = settings.seed;
     frame.maxDepth = settings.maxDepth;
-    frame.flags = (settings.nextEventEstimation ? gpu::kPtFlagNee : 0u) | (settings.aovs ? gpu::kPtFlagAovs : 0u);
+    frame.features = features;
     frame.batchCapacity = static_cast<uint32_t>(batch);
     frame.rouletteFromBounce = settings.rouletteFromBounce;
     sceneData.fillFrame(frame);
@@ -326,7 +338,7 @@ PathTracerOutput WavefrontRenderer::render(const scene::Scene& scene, const Rgba
             auto pt = rec.scope("pt");
             rec.fill(fb.counters, 0);
             rec.barrier();
-            im.generate.record(rec, sets, push);
+            pp.generate.record(rec, sets, push);
             rec.barrier();
             for (uint32_t bounce = 0; bounce <= settings.maxDepth; ++bounce) {
                 const uint32_t current = bounce & 1u, next = current ^ 1u;
@@ -338,12 +350,13 @@ PathTracerOutput WavefrontRenderer::render(const scene::Scene& scene, const Rgba
                 rec.fill(fb.counters, 0, nextWord * 4, 4);
                 rec.fill(fb.counters, 0, gpu::kPtCounterShadow * 4, 4);
                 queueArgs(currentWord, gpu::kPtCounterBounceStats + 2 * bounce, gpu::kPtArgsExtend,
-                          gpu::kPtArgsExtendOrder, im.extend->workgroupSize(), gpu::kPtArgsShade,
-                          im.shade.workgroupSize());
+                          gpu::kPtArgsExtendOrder, pp.extend.workgroupSize(), gpu::kPtArgsShade,
+                          pp.shade.workgroupSize());
                 rec.barrier();
                 if (reorder_) {
                     RayQueueView view{&fb.queueRays[current], &fb.queueSlots[current], nullptr, &fb.counters,
-                                      currentWord, static_cast<uint32_t>(batch), bounce, false};
+                                      currentWord, static_cast<uint32_t>(batch), bounce, false, scene.boundsMin,
+                                      scene.boundsMax};
                     reorder_->record(rec, view);
                     rec.barrier();
                 }
@@ -354,23 +367,24 @@ PathTracerOutput WavefrontRenderer::render(const scene::Scene& scene, const Rgba
                 extendLaunch.deviceRayCount = &fb.counters;
                 extendLaunch.deviceRayCountOffset = currentWord * 4;
                 extendLaunch.truncated = &fb.truncated;
-                im.extend->record(rec, traceGeometry.view(), extendLaunch, fb.args, argsAddress, sets);
+                pp.extend.record(rec, traceGeometry.view(), extendLaunch, fb.args, argsAddress, sets);
                 rec.barrier();
                 PtSets shadeSets = sets;
                 shadeSets.rays = fb.queueRays[current].set();
-                im.shade.record(rec, shadeSets, push, fb.args);
+                pp.shade.record(rec, shadeSets, push, fb.args);
                 rec.barrier();
                 if (bounce == settings.maxDepth) break;  // the last bounce queues no shadow rays
                 if (!settings.nextEventEstimation) continue;
                 {
                     auto shadowQueue = rec.scope("shadow_queue");
                     queueArgs(gpu::kPtCounterShadow, gpu::kPtCounterBounceStats + 2 * bounce + 1, gpu::kPtArgsShadow,
-                              gpu::kPtArgsShadowOrder, im.shadow->workgroupSize(), gpu::kPtNoTexture, 1);
+                              gpu::kPtArgsShadowOrder, pp.shadow.workgroupSize(), gpu::kPtNoTexture, 1);
                 }
                 rec.barrier();
                 if (reorder_) {
                     RayQueueView view{&fb.shadowRays, &fb.shadowSlots, &fb.shadowContribution, &fb.counters,
-                                      gpu::kPtCounterShadow, static_cast<uint32_t>(batch), bounce, true};
+                                      gpu::kPtCounterShadow, static_cast<uint32_t>(batch), bounce, true, scene.boundsMin,
+                                      scene.boundsMax};
                     reorder_->record(rec, view);
                     rec.barrier();
                 }
@@ -381,10 +395,10 @@ PathTracerOutput WavefrontRenderer::render(const scene::Scene& scene, const Rgba
                 shadowLaunch.deviceRayCount = &fb.counters;
                 shadowLaunch.deviceRayCountOffset = gpu::kPtCounterShadow * 4;
                 shadowLaunch.truncated = &fb.truncated;
-                im.shadow->record(rec, traceGeometry.view(), shadowLaunch, fb.args, argsAddress, sets);
+                pp.shadow.record(rec, traceGeometry.view(), shadowLaunch, fb.args, argsAddress, sets);
                 rec.barrier();
             }
-            im.accumulate.record(rec, sets, push, pixels);
+            pp.accumulate.record(rec, sets, push, pixels);
             rec.barrier();
         }
         rec.submitAndWait(times);
@@ -410,7 +424,7 @@ PathTracerOutput WavefrontRenderer::render(const scene::Scene& scene, const Rgba
         push.resolved = resolved.address();
         push.resolvedAlbedo = resolvedAlbedo.address();
         push.resolvedNormalDepth = resolvedNormalDepth.address();
-        im.resolve.record(rec, sets, push, pixels);
+        pp.resolve.record(rec, sets, push, pixels);
     }
     rec.submitAndWait(times);
     st.renderMs = msSince(renderStart);

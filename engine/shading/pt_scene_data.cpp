@@ -136,9 +136,19 @@ PtSceneData::PtSceneData(const Context& ctx, const scene::Scene& scene, const Gp
         addTexels(gpu::kPtBindingTexcoords, uvs, VK_FORMAT_R32G32B32A32_SFLOAT, "pt/texcoords");
     }
     addTexels(gpu::kPtBindingTangents, scene.tangents, VK_FORMAT_R32G32B32A32_SFLOAT, "pt/tangents");
-    // Without COLOR_0 the shaders take white (kPtFlagVertexColors off) and this is a placeholder.
+    // Without COLOR_0 the shaders take white (kPtFeatureVertexColors off) and this is a placeholder.
     addTexels(gpu::kPtBindingColors, scene.colors, VK_FORMAT_R32G32B32A32_SFLOAT, "pt/colors");
-    hasVertexColors_ = !scene.colors.empty();
+    if (!scene.colors.empty()) features_ |= gpu::kPtFeatureVertexColors;
+    for (const scene::Material& m : scene.materials) {
+        for (int32_t t : {m.baseColorTexture, m.metallicRoughnessTexture, m.emissiveTexture, m.normalTexture,
+                          m.specularTexture, m.specularColorTexture, m.transmissionTexture})
+            if (t != scene::kNoTexture) features_ |= gpu::kPtFeatureTextures;
+        if (m.normalTexture != scene::kNoTexture) features_ |= gpu::kPtFeatureNormalMaps;
+        if (m.transmission > 0.0f) features_ |= gpu::kPtFeatureTransmission | gpu::kPtFeatureMicrofacet;
+        if (m.metallic > 0.0f || m.specularFactor > 0.0f) features_ |= gpu::kPtFeatureMicrofacet;
+        if (m.alphaMode != scene::AlphaMode::Opaque) features_ |= gpu::kPtFeatureAlpha;
+        if (m.unlit) features_ |= gpu::kPtFeatureUnlit;
+    }
     addTexels(gpu::kPtBindingTriangleMaterials, scene.triangleMaterials, VK_FORMAT_R32_UINT, "pt/triangle-materials");
     addTexels(gpu::kPtBindingMaterials, packMaterials(scene.materials), VK_FORMAT_R32G32B32A32_SFLOAT, "pt/materials");
 
@@ -195,6 +205,7 @@ PtSceneData::PtSceneData(const Context& ctx, const scene::Scene& scene, const Gp
         marginal = std::move(d.marginalCdf);
         conditional = std::move(d.conditionalCdf);
         frameFields_.environment.w = 1.0f;
+        features_ |= gpu::kPtFeatureEnvMap;
         frameFields_.envMapSize = glm::uvec4(w, h, gpu::kPtNoTexture, 0);
         frameFields_.envMapStats = glm::vec4(static_cast<float>(d.integral), 0.0f, 0.0f, 0.0f);
     } else {
@@ -233,6 +244,9 @@ PtSceneData::PtSceneData(const Context& ctx, const scene::Scene& scene, const Gp
         }
     }
     summary_.lightCount = static_cast<uint32_t>(lights.lights.size());
+    if (summary_.emitterCount > 0) features_ |= gpu::kPtFeatureEmitters;
+    if (summary_.punctualCount > 0) features_ |= gpu::kPtFeaturePunctual;
+    if (summary_.environmentIsLight) features_ |= gpu::kPtFeatureEnvLight;
     addTexels(gpu::kPtBindingLights, lightTexels, VK_FORMAT_R32G32B32A32_SFLOAT, "pt/lights");
     addTexels(gpu::kPtBindingTriangleLightPmf, lights.triangleLightPmf, VK_FORMAT_R32_SFLOAT, "pt/triangle-light-pmf");
     frameFields_.lightCount = summary_.lightCount;
@@ -246,7 +260,6 @@ void PtSceneData::fillFrame(gpu::PtFrame& frame) const {
     frame.envMapStats = frameFields_.envMapStats;
     frame.sceneSphere = frameFields_.sceneSphere;
     frame.lightCount = frameFields_.lightCount;
-    if (hasVertexColors_) frame.flags |= gpu::kPtFlagVertexColors;
 }
 
 }  // namespace rt

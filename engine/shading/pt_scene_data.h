@@ -45,6 +45,8 @@ public:
     // Writes the environment, light and scene-sphere fields of `frame` and ORs in its attribute flags.
     void fillFrame(gpu::PtFrame& frame) const;
     const PtSceneSummary& summary() const { return summary_; }
+    // The gpu::kPtFeature* bits this scene uses (the frame's own, NEE and AOVs, are the renderer's).
+    uint32_t features() const { return features_; }
     const std::vector<std::string>& warnings() const { return warnings_; }
 
 private:
@@ -59,7 +61,7 @@ private:
     PtSceneSummary summary_;
     std::vector<std::string> warnings_;
     gpu::PtFrame frameFields_{};
-    bool hasVertexColors_ = false;
+    uint32_t features_ = 0;
 };
 
 }  // namespace rt

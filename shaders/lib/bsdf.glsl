@@ -56,6 +56,17 @@
 
 #include "lib/sampling.glsl"
 
+// Compile-time lobe switches. A pass whose scene has no material with a microfacet lobe (every material
+// Lambertian: specular 0, not metallic) or none that transmits defines these false (or as a specialization
+// constant expression) before including this file, and those lobes compile away: on lavapipe code that no
+// lane takes still costs its masked instructions.
+#ifndef BSDF_MICROFACET
+#define BSDF_MICROFACET true
+#endif
+#ifndef BSDF_TRANSMISSION
+#define BSDF_TRANSMISSION true
+#endif
+
 struct BsdfParams {
     vec3 baseColor;      // linear, already times textures and vertex colour
     float metallic;      // [0, 1]
@@ -238,7 +249,7 @@ vec3 bsdfEvaluateFront(BsdfSetup s, vec3 wo, vec3 wi, out float pdf) {
         float base = diffuseTransmittance(s, wo.z) * diffuseTransmittance(s, wi.z);
         vec3 value = s.diffuseWeight * base * s.baseColor * (wi.z / kSamplingPi);
         pdf = pDiffuse * cosineHemispherePdf(wi.z);
-        if (!s.isSmooth) {
+        if (BSDF_MICROFACET && !s.isSmooth) {
             vec3 h = normalize(wo + wi);
             microfacetLobes(s, dot(wo, h), reflection, transmission, pReflect, pTransmit);
             float d = ggxD(h, s.alpha);
@@ -247,7 +258,7 @@ vec3 bsdfEvaluateFront(BsdfSetup s, vec3 wo, vec3 wi, out float pdf) {
         }
         return value;
     }
-    if (s.isSmooth) return vec3(0.0);
+    if (!BSDF_TRANSMISSION || !BSDF_MICROFACET || s.isSmooth) return vec3(0.0);
     if (!s.refracts) {
         // Thin wall: the reflection lobe of the mirrored direction.
         vec3 h = normalize(wo + vec3(wi.xy, -wi.z));
@@ -302,8 +313,9 @@ BsdfSample bsdfSample(BsdfParams m, vec3 wo, vec3 u) {
     float pDiffuse, pMicrofacet;
     lobeChoice(s, o.z, pDiffuse, pMicrofacet);
     vec3 wi;
-    if (u.z < pDiffuse) {
+    if (!BSDF_MICROFACET || u.z < pDiffuse) {
         wi = sampleCosineHemisphere(u.xy);
+        if (!BSDF_MICROFACET && !(pDiffuse > 0.0)) return result;
     } else {
         if (!(pMicrofacet > 0.0)) return result;
         float uLobe = (u.z - pDiffuse) / pMicrofacet;
@@ -318,6 +330,7 @@ BsdfSample bsdfSample(BsdfParams m, vec3 wo, vec3 u) {
         if (!reflects && !(pTransmit > 0.0)) return result;
         float choice = pMicrofacet * (reflects ? pReflect : pTransmit);
         wi = reflect(-o, h);
+        if (!BSDF_TRANSMISSION && !reflects) return result;
         if (!reflects) wi = s.refracts ? refract(-o, h, 1.0 / s.eta) : vec3(wi.xy, -wi.z);
         if (reflects ? !(wi.z > 0.0) : !(wi.z < 0.0)) return result;  // below the horizon, or no refraction
         if (s.isSmooth) {

@@ -27,6 +27,13 @@ layout(set = 2, binding = 14) uniform samplerBuffer ptEnvConditional;   // kPtBi
 
 layout(set = 3, binding = 0, scalar) uniform PtFrameBlock { PtFrame frame; };
 
+// The scene's features (shared/pt.h, kPtFeature*): a specialization constant, so what is off compiles away.
+#ifndef RT_PT_FEATURES_ID
+#define RT_PT_FEATURES_ID 2
+#endif
+layout(constant_id = RT_PT_FEATURES_ID) const uint kPtFeatures = 8191u;
+bool ptHas(uint feature) { return (kPtFeatures & feature) != 0u; }
+
 const float kPtPi = 3.14159265358979;
 #define kPtInf uintBitsToFloat(0x7f800000u)
 
@@ -88,6 +95,7 @@ uint ptMaterialFlags(uint material) { return floatBitsToUint(ptMaterialTexel(mat
 
 // The texture of slot `slot` sampled at the vertex coordinates (uv0, uv1), or `fallback` without one.
 vec4 ptSampleSlot(uint material, uint slot, vec4 uv01, vec4 fallback) {
+    if (!ptHas(kPtFeatureTextures)) return fallback;
     vec4 row0 = ptMaterialTexel(material, 5u + 2u * slot);
     uint texture = floatBitsToUint(row0.w);
     if (texture == kPtNoTexture) return fallback;
@@ -129,13 +137,16 @@ PtSurface ptSurface(uint triangle, vec2 barycentrics) {
     s.uv01 = b0 * texelFetch(ptTexcoords, int(v.x)) + b1 * texelFetch(ptTexcoords, int(v.y)) +
              b2 * texelFetch(ptTexcoords, int(v.z));
     s.color = vec4(1.0);
-    if ((frame.flags & kPtFlagVertexColors) != 0u)
+    if (ptHas(kPtFeatureVertexColors))
         s.color = b0 * texelFetch(ptColors, int(v.x)) + b1 * texelFetch(ptColors, int(v.y)) +
                   b2 * texelFetch(ptColors, int(v.z));
-    vec4 t0 = texelFetch(ptTangents, int(v.x));
-    s.tangent = vec4(b0 * t0.xyz + b1 * texelFetch(ptTangents, int(v.y)).xyz +
-                         b2 * texelFetch(ptTangents, int(v.z)).xyz,
-                     t0.w < 0.0 ? -1.0 : 1.0);
+    s.tangent = vec4(0.0);
+    if (ptHas(kPtFeatureNormalMaps)) {
+        vec4 t0 = texelFetch(ptTangents, int(v.x));
+        s.tangent = vec4(b0 * t0.xyz + b1 * texelFetch(ptTangents, int(v.y)).xyz +
+                             b2 * texelFetch(ptTangents, int(v.z)).xyz,
+                         t0.w < 0.0 ? -1.0 : 1.0);
+    }
     s.material = texelFetch(ptTriangleMaterials, int(triangle)).x;
     return s;
 }
@@ -145,6 +156,7 @@ PtSurface ptSurface(uint triangle, vec2 barycentrics) {
 // a hash of the triangle and the hit's barycentrics, a function of the ray alone, so the same ray gets
 // the same answer whatever its queue position.
 bool ptAlphaAccepts(uint triangle, vec2 barycentrics) {
+    if (!ptHas(kPtFeatureAlpha)) return true;
     uint material = texelFetch(ptTriangleMaterials, int(triangle)).x;
     uint flags = ptMaterialFlags(material);
     if ((flags & (kPtMaterialAlphaMask | kPtMaterialAlphaBlend)) == 0u) return true;
@@ -153,7 +165,7 @@ bool ptAlphaAccepts(uint triangle, vec2 barycentrics) {
     vec4 uv01 = b0 * texelFetch(ptTexcoords, int(v.x)) + b1 * texelFetch(ptTexcoords, int(v.y)) +
                 b2 * texelFetch(ptTexcoords, int(v.z));
     float vertexAlpha = 1.0;
-    if ((frame.flags & kPtFlagVertexColors) != 0u)
+    if (ptHas(kPtFeatureVertexColors))
         vertexAlpha = b0 * texelFetch(ptColors, int(v.x)).a + b1 * texelFetch(ptColors, int(v.y)).a +
                       b2 * texelFetch(ptColors, int(v.z)).a;
     vec4 factor = ptMaterialTexel(material, 0u);
@@ -192,14 +204,14 @@ ivec2 ptEnvTexelOf(vec2 uv) {
 
 // Radiance arriving along -d (d = the direction from the scene towards the sky).
 vec3 ptEnvironmentRadiance(vec3 d) {
-    if (frame.environment.w == 0.0) return frame.environment.rgb;
+    if (!ptHas(kPtFeatureEnvMap)) return frame.environment.rgb;
     ivec2 t = ptEnvTexelOf(ptDirectionToEquirect(d));
     return frame.environment.rgb * texelFetch(ptEnvTexels, t.y * int(frame.envMapSize.x) + t.x).rgb;
 }
 
 // Solid-angle density with which ptSampleEnvironment returns d (the constant environment: uniform sphere).
 float ptEnvironmentPdf(vec3 d) {
-    if (frame.environment.w == 0.0) return 1.0 / (4.0 * kPtPi);
+    if (!ptHas(kPtFeatureEnvMap)) return 1.0 / (4.0 * kPtPi);
     vec2 uv = ptDirectionToEquirect(d);
     ivec2 t = ptEnvTexelOf(uv);
     float sinTheta = sin(kPtPi * (float(t.y) + 0.5) / float(frame.envMapSize.y));
@@ -224,7 +236,7 @@ int ptSearchCdf(bool marginal, int offset, int n, float u) {
 
 // A direction towards the sky and its solid-angle pdf.
 vec3 ptSampleEnvironment(vec2 u, out float pdf) {
-    if (frame.environment.w == 0.0) {
+    if (!ptHas(kPtFeatureEnvMap)) {
         float z = 1.0 - 2.0 * u.x, r = sqrt(max(0.0, 1.0 - z * z)), phi = 2.0 * kPtPi * u.y;
         pdf = 1.0 / (4.0 * kPtPi);
         return vec3(r * cos(phi), z, r * sin(phi));
@@ -288,7 +300,7 @@ PtLightSample ptSampleLight(vec3 p, vec3 u) {
     uint light = ptChooseLight(u.x, pmf);
     uint type = floatBitsToUint(ptLightTexel(light, 0u).w);
     vec4 t1 = ptLightTexel(light, 1u);
-    if (type == kPtLightTriangle) {
+    if (ptHas(kPtFeatureEmitters) && type == kPtLightTriangle) {
         uint triangle = floatBitsToUint(t1.x);
         vec2 b = sampleUniformTriangle(u.yz);
         PtSurface s = ptSurface(triangle, b);
@@ -307,12 +319,12 @@ PtLightSample ptSampleLight(vec3 p, vec3 u) {
             ls.value = ptEmission(s.material, s.uv01);
             ls.pdf = pmf * dist2 / (cosLight * s.area);
         }
-    } else if (type == kPtLightEnvironment) {
+    } else if (ptHas(kPtFeatureEnvLight) && type == kPtLightEnvironment) {
         float pdf;
         ls.direction = ptSampleEnvironment(u.yz, pdf);
         ls.value = ptEnvironmentRadiance(ls.direction);
         ls.pdf = pmf * pdf;
-    } else {
+    } else if (ptHas(kPtFeaturePunctual) && type >= kPtLightPoint && type <= kPtLightDirectional) {
         vec4 t2 = ptLightTexel(light, 2u), t3 = ptLightTexel(light, 3u);
         ls.isDelta = true;
         ls.pdf = pmf;

@@ -20,7 +20,7 @@ void main() {
     if (j >= min(frame.pixelCount, pc.pathCount)) return;
     uint pixel, sampleIndex;
     ptPathOf(pc, j, pixel, sampleIndex);
-    bool aovs = (frame.flags & kPtFlagAovs) != 0u;
+    bool aovs = ptHas(kPtFeatureAovs);
     vec3 sum = vec3(0.0), albedo = vec3(0.0), normal = vec3(0.0);
     float kept = 0.0, depth = kPtInf;
     uint dropped = 0u;

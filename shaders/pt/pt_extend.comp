@@ -7,6 +7,7 @@
 #extension GL_KHR_shader_subgroup_ballot : require
 #include "shared/trace.h"
 #include "lib/common.glsl"
+#define RT_PT_FEATURES_ID 6  // kPtSpecFeaturesTrace: after lib/traverse.glsl's constants
 #include "lib/pt_scene.glsl"
 
 #define RT_TRACE_ALPHA_HOOK

@@ -29,7 +29,7 @@ void main() {
     UintArray(frame.queueSlots0).v[slot] = slot;
     ptStoreVec4(frame.throughput, slot, vec4(1.0, 1.0, 1.0, -1.0));  // pdf < 0: nothing to weigh against
     ptStoreVec4(frame.radiance, slot, vec4(0.0));
-    if ((frame.flags & kPtFlagAovs) != 0u) {
+    if (ptHas(kPtFeatureAovs)) {
         ptStoreVec4(frame.aovAlbedo, slot, vec4(0.0));
         ptStoreVec4(frame.aovNormalDepth, slot, vec4(0.0, 0.0, 0.0, kPtInf));
     }

@@ -19,7 +19,7 @@ void main() {
     vec4 film = ptLoadVec4(frame.film, pixel);
     vec3 beauty = film.w > 0.0 ? film.rgb / film.w : vec3(0.0);
     ptStoreVec4(pc.resolved, pixel, vec4(beauty, 1.0));
-    if ((frame.flags & kPtFlagAovs) != 0u) {
+    if (ptHas(kPtFeatureAovs)) {
         float samples = float(frame.samplesPerPixel);
         ptStoreVec4(pc.resolvedAlbedo, pixel, vec4(ptLoadVec4(frame.filmAlbedo, pixel).rgb / samples, 0.0));
         vec4 nd = ptLoadVec4(frame.filmNormalDepth, pixel);

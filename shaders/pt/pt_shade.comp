@@ -23,6 +23,9 @@
 #include "shared/ray.h"
 #include "lib/common.glsl"
 #include "lib/pt_scene.glsl"
+// The lobes the scene has no material for compile away (shared/pt.h, kPtFeature*).
+#define BSDF_MICROFACET ptHas(kPtFeatureMicrofacet)
+#define BSDF_TRANSMISSION ptHas(kPtFeatureTransmission)
 #include "lib/bsdf.glsl"
 #include "lib/ray_offset.glsl"
 
@@ -55,8 +58,14 @@ BsdfParams materialAt(PtSurface s, out vec3 shadingNormal) {
     p.specularColor = t3.rgb * ptSampleSlot(m, kPtSlotSpecularColor, s.uv01, vec4(1.0)).rgb;
     p.transmission = t4.x * ptSampleSlot(m, kPtSlotTransmission, s.uv01, vec4(1.0)).r;
     p.thinWalled = (flags & kPtMaterialThinWalled) != 0u;
+    if (!ptHas(kPtFeatureTransmission)) p.transmission = 0.0;
+    if (!ptHas(kPtFeatureMicrofacet)) {
+        p.metallic = 0.0;
+        p.specular = 0.0;
+    }
 
     shadingNormal = s.shadingNormal;
+    if (!ptHas(kPtFeatureNormalMaps)) return p;
     vec4 normalTexel = ptSampleSlot(m, kPtSlotNormal, s.uv01, vec4(0.5, 0.5, 1.0, 1.0));
     vec3 tangent = s.tangent.xyz - shadingNormal * dot(shadingNormal, s.tangent.xyz);
     float tangentLength = length(tangent);
@@ -93,9 +102,9 @@ void main() {
                         unpackUint2x32(Uint64Array(frame.hits).v[2u * i + 1u]));
         hit = Hit(uintBitsToFloat(h.x), h.y, uintBitsToFloat(h.zw));
     }
-    bool nee = (frame.flags & kPtFlagNee) != 0u;
+    bool nee = ptHas(kPtFeatureNee);
     bool firstHit = pc.bounce == 0u;
-    bool aovs = firstHit && (frame.flags & kPtFlagAovs) != 0u;
+    bool aovs = firstHit && ptHas(kPtFeatureAovs);
     float lastPdf = throughput.w;  // < 0: camera ray or delta lobe, nothing to weigh against
     vec3 dir = normalize(ray.directionTMax.xyz);
     vec3 beta = throughput.rgb;
@@ -108,7 +117,7 @@ void main() {
     if (live && hit.triangle == kHitMiss) {
         vec3 le = ptEnvironmentRadiance(dir);
         float weight = 1.0;
-        if (nee && lastPdf >= 0.0 && frame.envMapSize.z != kPtNoTexture) {
+        if (nee && lastPdf >= 0.0 && ptHas(kPtFeatureEnvLight)) {
             float envPmf = ptLightTexel(frame.envMapSize.z, 0u).z;
             weight = powerHeuristic(lastPdf, envPmf * ptEnvironmentPdf(dir));
         }
@@ -125,7 +134,7 @@ void main() {
         bool doubleSided = (flags & kPtMaterialDoubleSided) != 0u;
         vec3 shadingNormal;
         BsdfParams params = materialAt(s, shadingNormal);
-        bool volume = params.transmission > 0.0 && !params.thinWalled;
+        bool volume = ptHas(kPtFeatureTransmission) && params.transmission > 0.0 && !params.thinWalled;
         vec3 ng = s.geometricNormal;
         // Which side is shaded: the viewer's for double-sided surfaces, always the front for volumes (whose
         // back is the inside), and nothing at all on the back of a single-sided surface.
@@ -134,11 +143,11 @@ void main() {
             ng = -ng;
             shadingNormal = -shadingNormal;
         }
-        if (visible && (front || doubleSided)) {
+        if (visible && (front || doubleSided) && (flags & kPtMaterialEmissive) != 0u) {
             vec3 le = ptEmission(s.material, s.uv01);
             if (le != vec3(0.0)) {
                 float weight = 1.0;
-                if (nee && lastPdf >= 0.0) {
+                if (nee && lastPdf >= 0.0 && ptHas(kPtFeatureEmitters)) {
                     float cosLight = abs(dot(s.geometricNormal, wo));
                     float dist = hit.t * length(ray.directionTMax.xyz);
                     float lightPdf = cosLight > 0.0 && s.area > 0.0
@@ -149,7 +158,7 @@ void main() {
                 radiance.rgb += beta * le * weight;
             }
         }
-        bool unlit = (flags & kPtMaterialUnlit) != 0u;
+        bool unlit = ptHas(kPtFeatureUnlit) && (flags & kPtMaterialUnlit) != 0u;
         if (visible && unlit) radiance.rgb += beta * params.baseColor;  // KHR_materials_unlit: base colour, no light
         // The side of wo: +1 when the viewer is on ng's side. For volumes seen from inside, -1.
         float woSide = dot(ng, wo) >= 0.0 ? 1.0 : -1.0;

@@ -115,9 +115,26 @@ RT_GPU_CONST kPtArgsExtendOrder = 9u;  // (groupStride, groupCount) of the exten
 RT_GPU_CONST kPtArgsShadowOrder = 11u; // ... of the shadow trace
 RT_GPU_CONST kPtArgsWords = 16u;
 
-RT_GPU_CONST kPtFlagNee = 1u;   // next-event estimation with MIS; off: BSDF sampling only (--no-nee)
-RT_GPU_CONST kPtFlagAovs = 2u;  // write the first-hit albedo, normal and depth
-RT_GPU_CONST kPtFlagVertexColors = 4u;  // the scene has COLOR_0 (else every vertex is white)
+// Scene and frame features, one specialization constant of every pt kernel (PtKernel: id 2; trace kernels:
+// id kPtSpecFeaturesTrace, after lib/traverse.glsl's). A feature that is off compiles its code away: on
+// lavapipe, code that no lane runs still costs its masked instructions (the alpha hook's mere presence in
+// the traversal loop made extension rays 4.8x slower on the Cornell box), so each scene gets the pipelines
+// of what it uses (WavefrontRenderer keeps one set per feature mask).
+RT_GPU_CONST kPtFeatureTextures = 1u;       // some material samples a texture
+RT_GPU_CONST kPtFeatureNormalMaps = 2u;     // some material has a normal texture
+RT_GPU_CONST kPtFeatureEnvMap = 4u;         // the environment is an equirectangular map
+RT_GPU_CONST kPtFeaturePunctual = 8u;       // KHR_lights_punctual lights
+RT_GPU_CONST kPtFeatureEmitters = 16u;      // emissive triangles in the light list
+RT_GPU_CONST kPtFeatureTransmission = 32u;  // some material transmits (KHR_materials_transmission)
+RT_GPU_CONST kPtFeatureAlpha = 64u;         // some material is MASK or BLEND
+RT_GPU_CONST kPtFeatureVertexColors = 128u; // COLOR_0 (else every vertex is white)
+RT_GPU_CONST kPtFeatureMicrofacet = 256u;   // some material has a GGX lobe (metal, or specular > 0)
+RT_GPU_CONST kPtFeatureNee = 512u;          // next-event estimation with MIS; off: BSDF sampling only
+RT_GPU_CONST kPtFeatureAovs = 1024u;        // write the first-hit albedo, normal and depth
+RT_GPU_CONST kPtFeatureUnlit = 2048u;       // some material is KHR_materials_unlit
+RT_GPU_CONST kPtFeatureEnvLight = 4096u;    // the environment is a light (not black)
+RT_GPU_CONST kPtFeatureAll = 8191u;
+RT_GPU_CONST kPtSpecFeaturesTrace = 6u;
 
 // The frame's constants (set 3, a uniform buffer; scalar layout). Buffers are device addresses.
 struct PtFrame {
@@ -159,7 +176,7 @@ struct PtFrame {
     uint samplesPerPixel;
     uint seed;
     uint maxDepth;           // bounces: a path has at most maxDepth + 1 segments
-    uint flags;              // kPtFlag*
+    uint features;           // kPtFeature*, the same as the kernels' specialization constant
     uint lightCount;
     uint batchCapacity;      // slots
     uint rouletteFromBounce; // Russian roulette from this bounce on
