@@ -9,6 +9,7 @@
 
 #include "app/bench/bench_bvh.h"
 #include "app/bench/bench_common.h"
+#include "app/bench/bench_render.h"
 #include "app/bench/bench_trace.h"
 
 namespace {
@@ -21,6 +22,8 @@ const BenchCommand kCommands[] = {
      rt::bench::runPrimsBench},
     {"trace", "Closest/any-hit traversal vs Embree 3 on identical primary, diffuse and shadow rays", rt::bench::runTraceBench},
     {"bvh", "GPU LBVH build (split list, Karras) per stage, SAH cost vs CPU binned SAH and Embree", rt::bench::runBvhBench},
+    {"render", "The wavefront path tracer per scene: GPU time, samples/s, Mrays/s, stage shares; vs Mitsuba 3",
+     rt::bench::runRenderBench},
 };
 
 }  // namespace
