@@ -17,6 +17,7 @@
 #include "engine/scene/gltf_materials.h"
 #include "engine/scene/gltf_nodes.h"
 #include "engine/scene/gltf_scene_parts.h"
+#include "engine/scene/gltf_unrendered.h"
 #include "engine/scene/scene_validation.h"
 
 namespace rt::scene {
@@ -241,12 +242,13 @@ void checkExtensions(const tinygltf::Model& model, Diagnostics& diag) {
         }
         throw InputError("extension " + ext + " is required but not supported: " + why);
     }
-    std::string ignored;
+    // One warning per extension the file uses and we do not render; KHR_materials_variants has its own,
+    // which says what is shown instead (gltf_unrendered.cpp).
     for (const std::string& ext : model.extensionsUsed) {
-        if (std::find(supported.begin(), supported.end(), ext) == supported.end())
-            ignored += (ignored.empty() ? "" : ", ") + ext;
+        if (std::find(supported.begin(), supported.end(), ext) != supported.end()) continue;
+        if (ext == "KHR_materials_variants") continue;
+        diag.warn(Loc("extension " + ext), "used by the file but not rendered; ignored");
     }
-    if (!ignored.empty()) diag.warn(Loc(), "extensions used but ignored: " + ignored);
 }
 
 struct ChosenScene {
@@ -463,6 +465,7 @@ Scene buildScene(std::span<const uint8_t> bytes, bool binary, const std::filesys
     scene.emitters = findEmitters(scene);
     scene.stats.emissiveTriangleCount = scene.emitters.size();
     scene.camera = detail::chooseCamera(model, nodes, scene, options, chosen.index, diag);
+    detail::warnUnrendered(model, nodes, scene.camera, diag);
     scene.environment = detail::chooseEnvironment(scene, options, diag);
     fillStats(scene, nodes, placed, bytes.size() + parsed.externalBytes);
     diag.finish();

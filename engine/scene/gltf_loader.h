@@ -10,11 +10,14 @@
 //  - warnings (the load goes on): triangles with a NaN or infinite corner and zero-area triangles are
 //    dropped, counted once per primitive; points and lines are skipped; NaN or zero normals are
 //    recomputed; a texture whose image is missing, corrupt or too large is dropped and the material keeps
-//    its factor; a node with a singular transform places nothing.
-//  - defaults: no camera -> frame the bounds (or stand inside an interior); no light -> a constant white
-//    environment; no material -> the glTF default material.
+//    its factor; a node with a singular transform places nothing; what is loaded but not rendered as the
+//    file means it gets one warning per object (gltf_unrendered.h) and per extension used but ignored.
+//  - defaults: no camera -> frame the bounds (or stand inside an interior); no punctual light and
+//    emitters too weak to light the scene -> a constant white environment (chooseEnvironment in
+//    gltf_scene_parts.cpp has the rule); no material -> the glTF default material.
 //  - skinned meshes render in their bind pose: vertices as stored, placed by their node's transform
-//    (the joints are not evaluated); morph targets are applied at the node's weights, else the mesh's.
+//    (the joints are not evaluated); morph targets are applied at the node's weights, else the mesh's;
+//    animations are not played.
 
 #include <cstdint>
 #include <filesystem>

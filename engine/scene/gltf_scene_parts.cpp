@@ -99,7 +99,11 @@ int findCameraNode(const tinygltf::Model& model, const SceneNodes& nodes, int wa
         if (wanted >= 0 && cam != wanted) continue;
         if (wanted >= 0) return n;
         if (usablePerspective(camera, loc.with("camera", cam))) return n;
-        diag.warn(loc.with("camera", cam), "type \"" + camera.type + "\" is not supported; camera not used");
+        // Orthographic cameras get their warning once the camera is chosen (gltf_unrendered.cpp).
+        if (camera.type != "orthographic") {
+            diag.warn(loc.with("camera", cam),
+                      "type \"" + camera.type + "\" is not supported; camera not used");
+        }
     }
     return -1;
 }

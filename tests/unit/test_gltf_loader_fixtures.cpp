@@ -17,6 +17,7 @@ TEST(GltfLoaderFixtures, TheSmallestFileIsOneTriangle) {
     const Scene s = loadScene(fixture("triangle.gltf"));
     EXPECT_EQ(s.triangles.size(), 1u);
     EXPECT_TRUE(s.environment.isDefault);
+    EXPECT_TRUE(s.environment.decision.starts_with("no emissive triangle and no punctual light"));
 }
 
 TEST(GltfLoaderFixtures, TheTexturedQuadUsesEveryTextureSlot) {
@@ -41,8 +42,13 @@ TEST(GltfLoaderFixtures, TheKitchenSinkHasEverythingAtOnce) {
     EXPECT_EQ(emissiveTriangles(s).size(), 6u);
     EXPECT_EQ(s.materials[0].emissive, glm::vec3(8.0f, 4.0f, 2.0f));
     EXPECT_EQ(s.materials[1].alphaMode, AlphaMode::Blend);
-    ASSERT_EQ(s.warnings.size(), 1u);
+    ASSERT_EQ(s.warnings.size(), 2u);
     EXPECT_NE(s.warnings[0].find("mode POINTS is not rendered"), std::string::npos);
+    EXPECT_NE(s.warnings[1].find("node 2, mesh 1: morph targets are shown at the node's weights (1)"),
+              std::string::npos)
+        << s.warnings[1];
+    EXPECT_EQ(s.stats.emissiveTriangleCount, 6u);
+    EXPECT_EQ(s.environment.decision, "3 punctual lights light the scene: no environment (--env adds one)");
 }
 
 }  // namespace
