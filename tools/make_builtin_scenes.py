@@ -105,18 +105,25 @@ class GltfWriter:
         self.doc["accessors"].append(acc)
         return len(self.doc["accessors"]) - 1
 
-    def material(self, name, base, emissive=None, double_sided=True):
+    def use_extension(self, mat, name, value):
+        mat.setdefault("extensions", {})[name] = value
+        self.doc.setdefault("extensionsUsed", [])
+        if name not in self.doc["extensionsUsed"]:
+            self.doc["extensionsUsed"].append(name)
+
+    def material(self, name, base, emissive=None, double_sided=True, lambertian=False):
+        """`lambertian`: KHR_materials_specular with specularFactor 0 takes away the dielectric's specular
+        layer, so the surface is the pure diffuse reflector other renderers' Cornell boxes use."""
         mat = {"name": name, "pbrMetallicRoughness": {"baseColorFactor": [*base, 1.0], "metallicFactor": 0.0,
                                                       "roughnessFactor": 1.0},
                "doubleSided": double_sided}
+        if lambertian:
+            self.use_extension(mat, "KHR_materials_specular", {"specularFactor": 0.0})
         if emissive is not None:
             strength = max(emissive)
             mat["emissiveFactor"] = [e / strength for e in emissive]
             if strength != 1.0:
-                mat["extensions"] = {"KHR_materials_emissive_strength": {"emissiveStrength": strength}}
-                self.doc.setdefault("extensionsUsed", [])
-                if "KHR_materials_emissive_strength" not in self.doc["extensionsUsed"]:
-                    self.doc["extensionsUsed"].append("KHR_materials_emissive_strength")
+                self.use_extension(mat, "KHR_materials_emissive_strength", {"emissiveStrength": strength})
         self.doc["materials"].append(mat)
         return len(self.doc["materials"]) - 1
 
@@ -160,10 +167,11 @@ def scaled(points):
 
 def cornell_box():
     w = GltfWriter()
-    white = w.material("white", WHITE)
-    red = w.material("red", RED)
-    green = w.material("green", GREEN)
-    light = w.material("light", LIGHT_REFLECTANCE, emissive=LIGHT_RADIANCE, double_sided=False)
+    white = w.material("white", WHITE, lambertian=True)
+    red = w.material("red", RED, lambertian=True)
+    green = w.material("green", GREEN, lambertian=True)
+    light = w.material("light", LIGHT_REFLECTANCE, emissive=LIGHT_RADIANCE, double_sided=False,
+                       lambertian=True)
     colours = {"left_wall": red, "right_wall": green}
     for name, quad in ROOM.items():
         inward = sub(ROOM_CENTRE, centroid(quad))

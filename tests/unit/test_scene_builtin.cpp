@@ -47,7 +47,12 @@ TEST(SceneBuiltin, CornellBoxHasTheClassicDimensionsMaterialsAndCamera) {
     EXPECT_EQ(glm::vec3(materialNamed(s, "green")->baseColorFactor), glm::vec3(0.14f, 0.45f, 0.091f));
     for (const Material& m : s.materials) {
         if (!m.isDefault) {
+            // Exactly Lambertian (KHR_materials_specular's factor 0 leaves no specular layer), as other
+            // renderers' diffuse material, so their images of the box compare with ours.
             EXPECT_EQ(m.metallic, 0.0f) << m.name;
+            EXPECT_EQ(m.roughness, 1.0f) << m.name;
+            EXPECT_EQ(m.specularFactor, 0.0f) << m.name;
+            EXPECT_EQ(m.transmission, 0.0f) << m.name;
         }
     }
     const Material* light = materialNamed(s, "light");
@@ -64,8 +69,21 @@ TEST(SceneBuiltin, CornellBoxHasTheClassicDimensionsMaterialsAndCamera) {
         EXPECT_NEAR(a.y, 5.487f, 1e-5f) << "just below the ceiling";
     }
     EXPECT_NEAR(area, 1.30f * 1.05f, 1e-4f);
+    // Each emitter's power: area x pi x the mean of (17, 12, 4).
+    for (const Emitter& e : s.emitters) {
+        const glm::uvec3 t = s.triangles[e.triangle];
+        const glm::vec3 a = s.positions[t.x];
+        const float triangleArea = 0.5f * glm::length(glm::cross(s.positions[t.y] - a, s.positions[t.z] - a));
+        EXPECT_NEAR(e.power, triangleArea * 3.14159265f * 11.0f, 1e-4f);
+    }
     EXPECT_FALSE(s.environment.isDefault);
     EXPECT_EQ(s.environment.radiance, glm::vec3(0.0f));
+    // The default-environment rule: the light gives the box's surfaces 0.084 of the default
+    // environment's irradiance, eight times the threshold (gltf_scene_parts.cpp, chooseEnvironment).
+    EXPECT_EQ(s.environment.decision,
+              "the scene is lit by its emitters: 2 emissive triangles emit 47.2 W and give the surfaces a "
+              "mean irradiance 0.0843 times the default environment's (threshold 0.01); no environment "
+              "(--env adds one)");
 }
 
 TEST(SceneBuiltin, CornellBoxIsSeenThroughItsOpenSideWithRedOnTheLeft) {
