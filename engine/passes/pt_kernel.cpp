@@ -8,7 +8,13 @@
 
 namespace rt {
 
-std::vector<BindingDesc> ptFrameBindings() { return {{0, BindingKind::UniformBuffer}}; }
+std::vector<BindingDesc> ptFrameBindings() {
+    std::vector<BindingDesc> b = {{gpu::kPtFrameBindingConstants, BindingKind::UniformBuffer},
+                                  {gpu::kPtFrameBindingCounters, BindingKind::UniformBuffer}};
+    for (uint32_t i = gpu::kPtFrameBindingQueueSlots0; i < gpu::kPtFrameBindingCount; ++i)
+        b.push_back({i, BindingKind::UniformTexelBuffer});
+    return b;
+}
 
 PtLayouts::PtLayouts(const Context& ctx)
     : traceGeometry_(ctx, traceGeometryBindings(), "pt/trace-geometry-layout"),

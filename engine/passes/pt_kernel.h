@@ -17,7 +17,8 @@ class Buffer;
 class CommandRecorder;
 class Context;
 
-// The layout of the frame set (set 3): one uniform buffer holding gpu::PtFrame.
+// The layout of the frame set (set 3): gpu::PtFrame and the counters as uniform buffers, then texel views
+// of the path state and queues (gpu::kPtFrameBinding*).
 std::vector<BindingDesc> ptFrameBindings();
 
 class PtLayouts {

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstddef>
 #include <cstdio>
+#include <iterator>
 #include <map>
 #include <memory>
 #include <optional>
@@ -96,23 +97,26 @@ struct FrameBuffers {
     Buffer frameConstants;
     BindingSet frameSet;
 
+    std::vector<TexelBufferView> views;
+
     FrameBuffers(const Context& ctx, const PtLayouts&, uint32_t capacity, uint32_t pixels, bool aovs) {
-        auto device = [&](uint64_t bytes, const char* name) {
-            return Buffer(ctx, std::max<uint64_t>(bytes, 16), MemoryUsage::DeviceLocal, name);
+        constexpr VkBufferUsageFlags kTexels = VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
+        auto device = [&](uint64_t bytes, const char* name, VkBufferUsageFlags usage = 0) {
+            return Buffer(ctx, std::max<uint64_t>(bytes, 16), MemoryUsage::DeviceLocal, name, usage);
         };
         queueRays[0] = RayBuffer(ctx, capacity, "pt/queue0-rays");
         queueRays[1] = RayBuffer(ctx, capacity, "pt/queue1-rays");
-        queueSlots[0] = device(uint64_t{capacity} * 4, "pt/queue0-slots");
-        queueSlots[1] = device(uint64_t{capacity} * 4, "pt/queue1-slots");
+        queueSlots[0] = device(uint64_t{capacity} * 4, "pt/queue0-slots", kTexels);
+        queueSlots[1] = device(uint64_t{capacity} * 4, "pt/queue1-slots", kTexels);
         shadowRays = RayBuffer(ctx, capacity, "pt/shadow-rays");
-        shadowSlots = device(uint64_t{capacity} * 4, "pt/shadow-slots");
-        shadowContribution = device(uint64_t{capacity} * 16, "pt/shadow-contribution");
-        hits = device(uint64_t{capacity} * sizeof(gpu::Hit), "pt/hits");
-        throughput = device(uint64_t{capacity} * 16, "pt/throughput");
-        radiance = device(uint64_t{capacity} * 16, "pt/radiance");
-        aovAlbedo = device(aovs ? uint64_t{capacity} * 16 : 16, "pt/aov-albedo");
-        aovNormalDepth = device(aovs ? uint64_t{capacity} * 16 : 16, "pt/aov-normal-depth");
-        counters = device(gpu::kPtCounterWords * 4, "pt/counters");
+        shadowSlots = device(uint64_t{capacity} * 4, "pt/shadow-slots", kTexels);
+        shadowContribution = device(uint64_t{capacity} * 16, "pt/shadow-contribution", kTexels);
+        hits = device(uint64_t{capacity} * sizeof(gpu::Hit), "pt/hits", kTexels);
+        throughput = device(uint64_t{capacity} * 16, "pt/throughput", kTexels);
+        radiance = device(uint64_t{capacity} * 16, "pt/radiance", kTexels);
+        aovAlbedo = device(aovs ? uint64_t{capacity} * 16 : 16, "pt/aov-albedo", kTexels);
+        aovNormalDepth = device(aovs ? uint64_t{capacity} * 16 : 16, "pt/aov-normal-depth", kTexels);
+        counters = device(gpu::kPtCounterWords * 4, "pt/counters", VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
         args = device(gpu::kPtArgsWords * 4, "pt/args");
         truncated = device(4, "pt/truncated");
         film = device(uint64_t{pixels} * 16, "pt/film");
@@ -121,7 +125,29 @@ struct FrameBuffers {
         frameConstants = Buffer(ctx, sizeof(gpu::PtFrame), MemoryUsage::DeviceLocal, "pt/frame",
                                 VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
         frameSet = BindingSet(ctx, ptFrameBindings(), "pt/frame-set");
-        frameSet.writeUniformBuffer(0, frameConstants, 0, sizeof(gpu::PtFrame));
+        frameSet.writeUniformBuffer(gpu::kPtFrameBindingConstants, frameConstants, 0, sizeof(gpu::PtFrame));
+        frameSet.writeUniformBuffer(gpu::kPtFrameBindingCounters, counters, 0, gpu::kPtCounterWords * 4);
+        const struct {
+            uint32_t binding;
+            const Buffer* buffer;
+            VkFormat format;
+            VkDeviceSize texelBytes;
+        } texelViews[] = {
+            {gpu::kPtFrameBindingQueueSlots0, &queueSlots[0], VK_FORMAT_R32_UINT, 4},
+            {gpu::kPtFrameBindingQueueSlots1, &queueSlots[1], VK_FORMAT_R32_UINT, 4},
+            {gpu::kPtFrameBindingHits, &hits, VK_FORMAT_R32G32B32A32_UINT, 16},
+            {gpu::kPtFrameBindingThroughput, &throughput, VK_FORMAT_R32G32B32A32_SFLOAT, 16},
+            {gpu::kPtFrameBindingRadiance, &radiance, VK_FORMAT_R32G32B32A32_SFLOAT, 16},
+            {gpu::kPtFrameBindingShadowSlots, &shadowSlots, VK_FORMAT_R32_UINT, 4},
+            {gpu::kPtFrameBindingShadowContribution, &shadowContribution, VK_FORMAT_R32G32B32A32_SFLOAT, 16},
+            {gpu::kPtFrameBindingAovAlbedo, &aovAlbedo, VK_FORMAT_R32G32B32A32_SFLOAT, 16},
+            {gpu::kPtFrameBindingAovNormalDepth, &aovNormalDepth, VK_FORMAT_R32G32B32A32_SFLOAT, 16},
+        };
+        views.reserve(std::size(texelViews));
+        for (const auto& v : texelViews) {
+            views.emplace_back(ctx, *v.buffer, v.format, v.texelBytes, v.buffer->name() + "-view");
+            frameSet.writeTexelBuffer(v.binding, views.back());
+        }
     }
 
     uint64_t bytes() const {

@@ -26,6 +26,18 @@ layout(set = 2, binding = 13) uniform samplerBuffer ptEnvMarginal;      // kPtBi
 layout(set = 2, binding = 14) uniform samplerBuffer ptEnvConditional;   // kPtBindingEnvConditional
 
 layout(set = 3, binding = 0, scalar) uniform PtFrameBlock { PtFrame frame; };
+// The counters as written by the previous dispatches (a uniform read is one scalar load; the appends and
+// the count that generate writes go through frame.counters by address).
+layout(set = 3, binding = 1, scalar) uniform PtCountersBlock { uint ptCounters[kPtCounterWords]; };
+layout(set = 3, binding = 2) uniform usamplerBuffer ptQueueSlotTexels0;
+layout(set = 3, binding = 3) uniform usamplerBuffer ptQueueSlotTexels1;
+layout(set = 3, binding = 4) uniform usamplerBuffer ptHitTexels;
+layout(set = 3, binding = 5) uniform samplerBuffer ptThroughputTexels;
+layout(set = 3, binding = 6) uniform samplerBuffer ptRadianceTexels;
+layout(set = 3, binding = 7) uniform usamplerBuffer ptShadowSlotTexels;
+layout(set = 3, binding = 8) uniform samplerBuffer ptShadowContributionTexels;
+layout(set = 3, binding = 9) uniform samplerBuffer ptAovAlbedoTexels;
+layout(set = 3, binding = 10) uniform samplerBuffer ptAovNormalDepthTexels;
 
 // The scene's features (shared/pt.h, kPtFeature*): a specialization constant, so what is off compiles away.
 #ifndef RT_PT_FEATURES_ID

@@ -27,7 +27,7 @@ void main() {
     // At most batchCapacity / pixelCount iterations: the renderer bounds that well below lavapipe's
     // 65535-iteration loop limit.
     for (uint slot = j; slot < pc.pathCount; slot += frame.pixelCount) {
-        vec3 r = ptLoadVec4(frame.radiance, slot).rgb;
+        vec3 r = texelFetch(ptRadianceTexels, int(slot)).rgb;
         if (any(isnan(r)) || any(isinf(r))) {
             ++dropped;
         } else {
@@ -35,8 +35,8 @@ void main() {
             kept += 1.0;
         }
         if (aovs) {
-            albedo += ptLoadVec4(frame.aovAlbedo, slot).rgb;
-            vec4 nd = ptLoadVec4(frame.aovNormalDepth, slot);
+            albedo += texelFetch(ptAovAlbedoTexels, int(slot)).rgb;
+            vec4 nd = texelFetch(ptAovNormalDepthTexels, int(slot));
             normal += nd.xyz;
             depth = min(depth, nd.w);
         }

@@ -84,7 +84,7 @@ BsdfParams materialAt(PtSurface s, out vec3 shadingNormal) {
 void main() {
     uint i = linearInvocationIndex();
     uint current = pc.bounce & 1u, next = current ^ 1u;
-    uint count = UintArray(frame.counters).v[current == 0u ? kPtCounterQueue0 : kPtCounterQueue1];
+    uint count = ptCounters[current == 0u ? kPtCounterQueue0 : kPtCounterQueue1];
     bool live = i < count;
     // Every lane reaches the appends below (subgroup operations), so inactive lanes only skip work.
     uint slot = 0u, pixel = 0u, sampleIndex = 0u;
@@ -92,14 +92,13 @@ void main() {
     Ray ray = Ray(vec4(0.0), vec4(0.0, 0.0, 1.0, 0.0));
     Hit hit = Hit(0.0, kHitMiss, vec2(0.0));
     if (live) {
-        slot = UintArray(ptQueueSlots(current)).v[i];
+        slot = (current == 0u ? texelFetch(ptQueueSlotTexels0, int(i)) : texelFetch(ptQueueSlotTexels1, int(i))).x;
         ptPathOf(pc, slot, pixel, sampleIndex);
-        throughput = ptLoadVec4(frame.throughput, slot);
-        radiance = ptLoadVec4(frame.radiance, slot);
+        throughput = texelFetch(ptThroughputTexels, int(slot));
+        radiance = texelFetch(ptRadianceTexels, int(slot));
         ray = Ray(uintBitsToFloat(texelFetch(shadeRays, int(2u * i))),
                   uintBitsToFloat(texelFetch(shadeRays, int(2u * i + 1u))));
-        uvec4 h = uvec4(unpackUint2x32(Uint64Array(frame.hits).v[2u * i]),
-                        unpackUint2x32(Uint64Array(frame.hits).v[2u * i + 1u]));
+        uvec4 h = texelFetch(ptHitTexels, int(i));
         hit = Hit(uintBitsToFloat(h.x), h.y, uintBitsToFloat(h.zw));
     }
     bool nee = ptHas(kPtFeatureNee);

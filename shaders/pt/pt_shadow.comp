@@ -18,11 +18,6 @@ bool traceAlphaAccepts(uint triangleId, vec2 barycentrics) { return ptAlphaAccep
 
 layout(push_constant, scalar) uniform Push { TracePush pc; };
 
-vec4 loadVec4(uint64_t address, uint i) {
-    Uint64Array w = Uint64Array(address);
-    return uintBitsToFloat(uvec4(unpackUint2x32(w.v[2u * i]), unpackUint2x32(w.v[2u * i + 1u])));
-}
-
 void main() {
     uint i = traceRayIndex(pc);
     uint count = min(pc.rayCount, UintArray(pc.rayCountAddress).v[0]);
@@ -34,8 +29,8 @@ void main() {
     uint occluder = traceAnyHit(ray, valid, pc.rootIndex, c, truncated);
     if (valid) {
         if (occluder == kHitMiss) {
-            uint slot = UintArray(frame.shadowSlots).v[i];
-            vec4 sum = loadVec4(frame.radiance, slot) + vec4(loadVec4(frame.shadowContribution, i).rgb, 0.0);
+            uint slot = texelFetch(ptShadowSlotTexels, int(i)).x;
+            vec4 sum = texelFetch(ptRadianceTexels, int(slot)) + vec4(texelFetch(ptShadowContributionTexels, int(i)).rgb, 0.0);
             uvec4 bits = floatBitsToUint(sum);
             Uint64Array w = Uint64Array(frame.radiance);
             w.v[2u * slot] = packUint2x32(bits.xy);

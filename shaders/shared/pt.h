@@ -15,7 +15,11 @@
 //   set 0  the trace geometry (trace kernels only: lib/traverse.glsl)
 //   set 1  the rays of the queue being traced or shaded (a RayBuffer: engine/trace/ray_buffer.h)
 //   set 2  the scene's shading data, all texel buffers (kPtBinding* below; lib/pt_scene.glsl)
-//   set 3  the frame's constants, one uniform buffer (PtFrame)
+//   set 3  the frame: its constants (PtFrame) and the counters as uniform buffers, and texel views of the
+//          path state and queues (kPtFrameBinding* below) for the reads: on lavapipe a texel fetch is a gather
+//          where a buffer-reference load is a loop over the lanes per 64-bit word (a profile of pt_shade
+//          put a quarter of its samples in the loads' lane loops); writes stay buffer-reference stores
+//          (docs/bvh.md measured image stores dearer)
 #ifndef RT_SHARED_PT_H
 #define RT_SHARED_PT_H
 #include "prelude.h"
@@ -44,6 +48,20 @@ RT_GPU_CONST kPtBindingEnvTexels = 12u;       // RGBA32F, the equirectangular ma
 RT_GPU_CONST kPtBindingEnvMarginal = 13u;     // R32F, height + 1 entries: CDF over rows
 RT_GPU_CONST kPtBindingEnvConditional = 14u;  // R32F, height * (width + 1): each row's CDF over columns
 RT_GPU_CONST kPtSceneBindingCount = 15u;
+
+// Set 3 bindings.
+RT_GPU_CONST kPtFrameBindingConstants = 0u;    // uniform buffer: PtFrame
+RT_GPU_CONST kPtFrameBindingCounters = 1u;     // uniform buffer: the kPtCounter* words
+RT_GPU_CONST kPtFrameBindingQueueSlots0 = 2u;  // R32UI
+RT_GPU_CONST kPtFrameBindingQueueSlots1 = 3u;  // R32UI
+RT_GPU_CONST kPtFrameBindingHits = 4u;         // RGBA32UI, gpu::Hit
+RT_GPU_CONST kPtFrameBindingThroughput = 5u;   // RGBA32F
+RT_GPU_CONST kPtFrameBindingRadiance = 6u;     // RGBA32F
+RT_GPU_CONST kPtFrameBindingShadowSlots = 7u;  // R32UI
+RT_GPU_CONST kPtFrameBindingShadowContribution = 8u;  // RGBA32F
+RT_GPU_CONST kPtFrameBindingAovAlbedo = 9u;    // RGBA32F
+RT_GPU_CONST kPtFrameBindingAovNormalDepth = 10u;  // RGBA32F
+RT_GPU_CONST kPtFrameBindingCount = 11u;
 
 // Material, kPtMaterialTexels RGBA32F texels (engine/render/pt_scene_data.cpp writes them):
 //   0  baseColorFactor (linear RGBA)
