@@ -217,7 +217,8 @@ def icosphere(subdivisions):
 
 def furnace():
     w = GltfWriter()
-    mat = w.material("furnace", (FURNACE_ALBEDO,) * 3, emissive=(FURNACE_EMISSION,) * 3, double_sided=False)
+    mat = w.material("furnace", (FURNACE_ALBEDO,) * 3, emissive=(FURNACE_EMISSION,) * 3, double_sided=False,
+                     lambertian=True)
     verts, faces = icosphere(FURNACE_SUBDIVISIONS)
     # Seen from inside: reverse the winding and point the normals at the centre.
     indices = [i for a, b, c in faces for i in (a, c, b)]

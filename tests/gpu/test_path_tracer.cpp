@@ -120,7 +120,7 @@ scene::Scene furnace() {
     scene::LoadOptions load;
     load.aspect = 1.0f;
     scene::Scene s = scene::loadScene(std::filesystem::path(RT_SOURCE_DIR) / "scenes" / "furnace.gltf", load);
-    for (scene::Material& m : s.materials) m.specularFactor = 0.0f;  // exactly Lambertian, as the closed form assumes
+    EXPECT_EQ(s.materials[0].specularFactor, 0.0f) << "the furnace is exactly Lambertian (scenes/README.md)";
     return s;
 }
 
