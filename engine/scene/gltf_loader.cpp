@@ -10,10 +10,12 @@
 #include <map>
 #include <memory>
 #include <new>
+#include <string_view>
 
 #include "engine/scene/diagnostics.h"
 #include "engine/scene/emitters.h"
 #include "engine/scene/gltf_geometry.h"
+#include "engine/scene/gltf_json_prepass.h"
 #include "engine/scene/gltf_materials.h"
 #include "engine/scene/gltf_nodes.h"
 #include "engine/scene/gltf_scene_parts.h"
@@ -196,12 +198,42 @@ struct Parsed {
     std::string recoveredErrors;
 };
 
+void checkExtensions(const tinygltf::Model& model, Diagnostics& diag);
+
+// tinygltf fails on some files that need an extension we cannot decode before checkExtensions could
+// name it (a Draco primitive's index accessor has no bufferView), so extensionsRequired, read from the
+// JSON alone, gets the same check first.
+void checkRequiredExtensionsFirst(const std::vector<std::string>& required) {
+    if (required.empty()) return;
+    tinygltf::Model onlyRequired;
+    onlyRequired.extensionsRequired = required;
+    Diagnostics unused;  // no extensionsUsed, so nothing to warn about
+    checkExtensions(onlyRequired, unused);
+}
+
 void parse(std::span<const uint8_t> bytes, bool binary, const std::filesystem::path& baseDir,
            uint64_t maxFileBytes, Parsed& out) {
     if (bytes.size() > std::numeric_limits<uint32_t>::max()) throw InputError("file larger than 4 GiB");
     if (binary) checkGlbHeader(bytes);
-    checkJsonNesting(binary ? glbJson(bytes) : bytes);
-    FsContext fsContext{maxFileBytes > bytes.size() ? maxFileBytes - bytes.size() : 0, 0};
+    const std::span<const uint8_t> jsonBytes = binary ? glbJson(bytes) : bytes;
+    checkJsonNesting(jsonBytes);
+    const detail::JsonPrepass prepass = detail::prepassJson(
+        std::string_view(reinterpret_cast<const char*>(jsonBytes.data()), jsonBytes.size()));
+    checkRequiredExtensionsFirst(prepass.extensionsRequired);
+    // Index accessors without a bufferView: tinygltf parses a copy with a placeholder view (see
+    // gltf_json_prepass.h); the read budget still counts the file as it is on disk.
+    const uint64_t fileBytes = bytes.size();
+    std::vector<uint8_t> patchedGlb;
+    if (!prepass.patchedJson.empty()) {
+        if (binary) {
+            patchedGlb = detail::replaceGlbJson(bytes, prepass.patchedJson);
+            bytes = patchedGlb;
+        } else {
+            bytes = {reinterpret_cast<const uint8_t*>(prepass.patchedJson.data()), prepass.patchedJson.size()};
+        }
+        if (bytes.size() > std::numeric_limits<uint32_t>::max()) throw InputError("file larger than 4 GiB");
+    }
+    FsContext fsContext{maxFileBytes > fileBytes ? maxFileBytes - fileBytes : 0, 0};
     tinygltf::TinyGLTF gltf;
     gltf.SetImageLoader(&captureImage, &out.images);
     gltf.SetFsCallbacks({&fsFileExists, &fsExpandPath, &fsReadWholeFile, &fsWriteWholeFile, &fsContext});
@@ -214,6 +246,7 @@ void parse(std::span<const uint8_t> bytes, bool binary, const std::filesystem::p
                                                    reinterpret_cast<const char*>(bytes.data()), length, base);
     // tinygltf's warnings are all about images, which the texture stage reports in its own words.
     if (!ok) throw InputError(describeParseError(err, out.model));
+    detail::undoPlaceholders(prepass, out.model);
     // tinygltf also reports problems it recovered from (e.g. a malformed factor left at its default).
     out.recoveredErrors = err;
     out.externalBytes = fsContext.bytesRead;

@@ -172,10 +172,11 @@ Camera chooseCamera(const tinygltf::Model& model, const SceneNodes& nodes, const
         camera = fileCamera(model, nodes, node, centre);
     } else if (int node = findCameraNode(model, nodes, -1, diag); node >= 0) {
         camera = fileCamera(model, nodes, node, centre);
-    } else if (looksLikeInterior(scene)) {
-        camera = frameInterior(scene.boundsMin, scene.boundsMax);
-    } else {
+    } else if (options.lookFrom && options.lookAt && options.fovDegrees) {
+        // Everything the default camera would choose is overridden: skip its rays through the scene.
         camera = frameBounds(scene.boundsMin, scene.boundsMax, options.aspect);
+    } else {
+        camera = defaultCamera(scene, options.aspect);
     }
     const std::string problem =
         applyCameraOverrides(camera, {options.lookFrom, options.lookAt, options.up, options.fovDegrees});
