@@ -19,7 +19,14 @@ device="${RT_DEVICE:-NVIDIA}"
 timeout 120 "$bin/rendertool" --device "$device" "$root/.device/scenes/builtin/cornell_box.gltf" \
     --width 1024 --height 768 --spp 16 -o "$out/cornell.exr" --timings-json "$out/cornell-timings.json" \
     2>&1 | tee "$out/cornell.txt"
-for sub in prims bvh trace; do
+# The path tracer with and without ray sorting (when this build has it), then the benches.
+if "$bin/rendertool" --help 2>/dev/null | grep -q -- "--sort"; then
+    timeout 120 "$bin/rendertool" --device "$device" "$root/.device/scenes/builtin/cornell_box.gltf" \
+        --width 1024 --height 768 --spp 16 --sort auto -o "$out/cornell-sorted.exr" \
+        --timings-json "$out/cornell-sorted-timings.json" 2>&1 | tail -40 >"$out/cornell-sorted.txt"
+fi
+for sub in prims bvh trace render sort; do
+    "$bin/rendertool-bench" --help 2>/dev/null | grep -q "^ *$sub" || continue
     timeout 240 "$bin/rendertool-bench" "$sub" --json --quick --device "$device" >"$out/bench-$sub.jsonl" \
         2>"$out/bench-$sub.err"
     echo "device_run: $sub exit $? ($(wc -l <"$out/bench-$sub.jsonl") figures)"

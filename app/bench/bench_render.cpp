@@ -55,6 +55,12 @@ std::vector<RenderCase> cases(bool quick) {
     };
     if (quick)
         for (RenderCase& c : list) c.width /= 2, c.height /= 2;
+    // RENDERTOOL_BENCH_SCENES (a device machine's copy of the scenes) wins where it has a file of that name.
+    if (benchScenesChosen()) {
+        for (const std::filesystem::path& file : benchSceneFiles())
+            for (RenderCase& c : list)
+                if (file.filename() == c.scene.filename()) c.scene = file;
+    }
     return list;
 }
 
