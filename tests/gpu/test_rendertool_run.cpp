@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/io/exr_image.h"
+#include "tests/support/gltf_builder.h"
 #include "tests/support/run_command.h"
 
 namespace rt {
@@ -257,6 +258,62 @@ TEST(RendertoolRun, BadPreviewOptionsAreRefusedBeforeAnyGpuWork) {
         std::filesystem::remove(dir / "ro");
     }
     EXPECT_TRUE(std::filesystem::is_empty(dir));  // neither output was started
+    std::filesystem::remove_all(dir);
+}
+
+// What the glTF loader reads before tinygltf parses the file (engine/scene/gltf_json_prepass.h), through
+// the binary: a triangle whose indices and positions exist only as sparse substitutions over zeros
+// renders, and a file that needs Draco is refused in one line that names the extension.
+TEST(RendertoolRun, ASparseOnlyTriangleRendersAndADracoFileIsRefusedByName) {
+    auto dir = tempDir("gltfprepass");
+    test::GltfBuilder sparse;
+    auto view = [&](test::GltfBuilder& b, const void* data, size_t size) {
+        return b.addBufferView(b.addBytes(data, size), size);
+    };
+    const uint8_t targets[3] = {0, 1, 2};
+    const float corners[9] = {-1, -1, 0, 1, -1, 0, 0, 1, 0};
+    const uint16_t indices[3] = {0, 1, 2};
+    const int positions = sparse.addAccessor(-1, test::kFloat, 3, "VEC3");
+    sparse.json()["accessors"][positions]["min"] = {-1, -1, 0};
+    sparse.json()["accessors"][positions]["max"] = {1, 1, 0};
+    sparse.json()["accessors"][positions]["sparse"] = {
+        {"count", 3},
+        {"indices", {{"bufferView", view(sparse, targets, 3)}, {"componentType", test::kUnsignedByte}}},
+        {"values", {{"bufferView", view(sparse, corners, sizeof corners)}}}};
+    const int index = sparse.addAccessor(-1, test::kUnsignedShort, 3, "SCALAR");
+    sparse.json()["accessors"][index]["sparse"] = {
+        {"count", 2},
+        {"indices", {{"bufferView", view(sparse, targets + 1, 2)}, {"componentType", test::kUnsignedByte}}},
+        {"values", {{"bufferView", view(sparse, indices + 1, 4)}}}};
+    const int mesh = sparse.addMesh({test::GltfBuilder::primitive({{"POSITION", positions}}, index)});
+    sparse.addScene({sparse.addNode({{"mesh", mesh}})});
+    sparse.writeGlb(dir / "sparse.glb");
+    auto rendered = run("", "-q --validation --width 16 --height 12 --spp 1 -o " + (dir / "sparse.exr").string() +
+                                " " + (dir / "sparse.glb").string());
+    EXPECT_EQ(rendered.exitCode, 0) << rendered.output;
+    EXPECT_TRUE(std::filesystem::exists(dir / "sparse.exr")) << rendered.output;
+
+    test::GltfBuilder draco;
+    draco.json()["extensionsUsed"] = {"KHR_draco_mesh_compression"};
+    draco.json()["extensionsRequired"] = {"KHR_draco_mesh_compression"};
+    const uint8_t compressed[16] = {'D', 'R', 'A', 'C', 'O'};
+    const int compressedView = view(draco, compressed, sizeof compressed);
+    // Draco's accessors have no bufferView: the decoder would fill them.
+    const int dracoPositions = draco.addAccessor(-1, test::kFloat, 3, "VEC3");
+    const int dracoIndices = draco.addAccessor(-1, test::kUnsignedShort, 3, "SCALAR");
+    nlohmann::json prim = test::GltfBuilder::primitive({{"POSITION", dracoPositions}}, dracoIndices);
+    prim["extensions"] = {
+        {"KHR_draco_mesh_compression", {{"bufferView", compressedView}, {"attributes", {{"POSITION", 0}}}}}};
+    draco.addScene({draco.addNode({{"mesh", draco.addMesh({prim})}})});
+    draco.writeGltf(dir / "draco.gltf");
+    auto refused = run("", "-q -o " + (dir / "draco.exr").string() + " " + (dir / "draco.gltf").string());
+    EXPECT_EQ(refused.exitCode, 1) << refused.output;
+    EXPECT_EQ(std::count(refused.output.begin(), refused.output.end(), '\n'), 1) << refused.output;
+    EXPECT_NE(refused.output.find("draco.gltf: extension KHR_draco_mesh_compression is required but not "
+                                  "supported"),
+              std::string::npos)
+        << refused.output;
+    EXPECT_FALSE(std::filesystem::exists(dir / "draco.exr"));
     std::filesystem::remove_all(dir);
 }
 
