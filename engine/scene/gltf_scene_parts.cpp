@@ -247,12 +247,15 @@ Environment chooseEnvironment(const Scene& scene, const LoadOptions& options, Di
     // (17, 12, 4) in a 5.5 box) scores 0.084: its light is what lights it. A wall whose emissive texture is
     // black but for two decal texels (DamagedHelmet's case), facing a floor, scores 0.00099
     // (tests/unit/test_gltf_loader_materials.cpp), and decals on a convex model, shining away from all of
-    // it, score 0. The threshold sits between the two kinds with a factor of 8 to the Cornell box and 10
-    // to the decals. glTF caps emissiveFactor at 1, so without KHR_materials_emissive_strength an emitter
+    // it, score 0. Emissive text labels beside the objects they name (Khronos's TransmissionTest: 36
+    // triangles, 0.82 W) score 0.020: a glTF viewer shows such a model under its environment, and lit by
+    // the labels alone it renders nearly black. The threshold sits between them and the Cornell box, a
+    // factor of 2 from each (a scene lit by a light half as bright as the Cornell box's gets the default
+    // environment too: --env none takes it away). glTF caps emissiveFactor at 1, so without KHR_materials_emissive_strength an emitter
     // reaches the threshold only where it fills a sizeable part of what the surfaces see (a wall glowing
     // all over at radiance 1, facing the floor, scores 0.095, its form factor's 0.1 less the softening
     // where they meet).
-    constexpr double kSelfLitRatio = 0.01;
+    constexpr double kSelfLitRatio = 0.04;
     const EmitterLighting lighting = estimateEmitterLighting(scene);
     const bool one = scene.emitters.size() == 1;
     std::string measured = std::to_string(scene.emitters.size());

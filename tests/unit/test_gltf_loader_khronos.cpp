@@ -57,9 +57,11 @@ const std::vector<KhronosModel>& khronosModels() {
         {"khronos/TextureTransformTest/TextureTransformTest.gltf", false, {{kDefaultEnvironment, kUnlit}}},
         {"khronos/TransmissionTest/TransmissionTest.gltf",
          true,
-         // Its labels are emissive and light the backdrop enough (no default environment); KHR_xmp is
-         // metadata (authoring information), nothing to render.
-         {{"extension KHR_xmp: used by the file but not rendered; ignored", "metadata only"}}},
+         // Its labels are emissive but too weak to light the spheres (0.020 of the default environment's
+         // irradiance, threshold 0.04), so the default environment is added, as a glTF viewer shows it;
+         // KHR_xmp is metadata (authoring information), nothing to render.
+         {{"the emitters are too weak to light the scene", "emissive labels, not lights"},
+          {"extension KHR_xmp: used by the file but not rendered; ignored", "metadata only"}}},
         {"khronos/VertexColorTest/VertexColorTest.gltf", false, {{kDefaultEnvironment, kUnlit}}},
     };
     return models;

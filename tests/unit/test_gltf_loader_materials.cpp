@@ -471,7 +471,7 @@ TEST(GltfLoaderLights, DecalsOnAnEmissiveTextureLeaveTheDefaultEnvironmentOn) {
                        "gives the surfaces a mean irradiance 0.00099 times the default environment's"),
               std::string::npos)
         << why;
-    EXPECT_NE(why.find("(threshold 0.01); a constant white environment (radiance 1) lights it"),
+    EXPECT_NE(why.find("(threshold 0.04); a constant white environment (radiance 1) lights it"),
               std::string::npos)
         << why;
     EXPECT_TRUE(hasWarning(scene, why)) << "the default environment is announced";

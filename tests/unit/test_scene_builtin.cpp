@@ -82,7 +82,7 @@ TEST(SceneBuiltin, CornellBoxHasTheClassicDimensionsMaterialsAndCamera) {
     // environment's irradiance, eight times the threshold (gltf_scene_parts.cpp, chooseEnvironment).
     EXPECT_EQ(s.environment.decision,
               "the scene is lit by its emitters: 2 emissive triangles emit 47.2 W and give the surfaces a "
-              "mean irradiance 0.0843 times the default environment's (threshold 0.01); no environment "
+              "mean irradiance 0.0843 times the default environment's (threshold 0.04); no environment "
               "(--env adds one)");
 }
 
