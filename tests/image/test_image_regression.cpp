@@ -1,15 +1,24 @@
-// Whole renders compared with reference EXRs, per scene with its own tolerance. On a mismatch the
-// result, the reference and their absolute difference are written next to the build and named in the
-// failure. Regenerate the references with: RT_UPDATE_IMAGE_REFS=1 ctest --preset release -L image
+// Whole path-traced renders compared with reference EXRs: the built-in Cornell box and two shared scenes,
+// small. A reference is a high-spp render with its own seed; it also records the noise of a test-spp
+// render against it (its relative MSE, from a third seed), so each check is variance-aware:
+//  - relative MSE of the result against the reference at most 2x the recorded noise level (a wrong
+//    texture, a missing light or exploding noise shows; the noise of the test's own seed does not);
+//  - the mean difference within 5 standard errors (a bias of a few per cent shows though the noise does
+//    not), the error estimated from the per-pixel differences.
+// On a mismatch the result, the reference and their absolute difference are written to
+// $TMPDIR/rendertool-image-failures and named in the failure. Regenerate the references with:
+//   RT_UPDATE_IMAGE_REFS=1 ctest --preset release -L image
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <string>
 
 #include "engine/bvh/build_options.h"
 #include "engine/io/exr_image.h"
-#include "engine/render/preview_renderer.h"
+#include "engine/io/image_compare.h"
+#include "engine/render/wavefront_renderer.h"
 #include "engine/scene/gltf_loader.h"
 #include "tests/support/gpu_test_env.h"
 
@@ -19,84 +28,110 @@ namespace {
 struct ImageCase {
     const char* name;
     std::filesystem::path scene;
-    PreviewSettings settings;
-    double maxRelativeRmse;      // RMSE over pixels / mean radiance of the reference
-    double maxBadPixelFraction;  // pixels differing by more than 5% of their reference value (+0.01)
+    uint32_t width, height, testSpp, referenceSpp, maxDepth;
 };
+
+constexpr uint32_t kTestSeed = 1, kReferenceSeed = 1000, kNoiseSeed = 2000;
+constexpr double kNoiseFactor = 2.0;
+constexpr double kMaxMeanZ = 5.0;
 
 std::filesystem::path refDir() { return std::filesystem::path(RT_SOURCE_DIR) / "tests" / "image" / "refs"; }
 
-struct Comparison {
-    double relativeRmse = 0;
-    double badPixelFraction = 0;
-};
-
-Comparison compare(const RgbaImage& result, const RgbaImage& reference, RgbaImage* difference) {
-    double sumSq = 0, sumRef = 0;
-    size_t bad = 0, pixels = static_cast<size_t>(reference.width) * reference.height;
-    difference->width = reference.width;
-    difference->height = reference.height;
-    difference->rgba.assign(reference.rgba.size(), 1.0f);
-    for (size_t p = 0; p < pixels; ++p) {
-        bool pixelBad = false;
-        for (int c = 0; c < 3; ++c) {
-            double r = result.rgba[p * 4 + c], e = reference.rgba[p * 4 + c];
-            double d = r - e;
+// The largest per-channel z of mean(result - reference) against its standard error over pixels.
+double meanDifferenceZ(const RgbaImage& a, const RgbaImage& b) {
+    const size_t pixels = static_cast<size_t>(a.width) * a.height;
+    double worst = 0;
+    for (int c = 0; c < 3; ++c) {
+        double sum = 0, sumSq = 0;
+        for (size_t p = 0; p < pixels; ++p) {
+            const double d = static_cast<double>(a.rgba[p * 4 + c]) - b.rgba[p * 4 + c];
+            sum += d;
             sumSq += d * d;
-            sumRef += std::abs(e);
-            difference->rgba[p * 4 + c] = static_cast<float>(std::abs(d));
-            pixelBad |= !(std::abs(d) <= 0.05 * std::abs(e) + 0.01);  // NaN counts as bad
         }
-        bad += pixelBad;
+        const double n = static_cast<double>(pixels), mean = sum / n;
+        const double variance = std::max(sumSq / n - mean * mean, 1e-30);
+        worst = std::max(worst, std::abs(mean) / std::sqrt(variance / n));
     }
-    double meanRef = sumRef / (3.0 * pixels);
-    return {std::sqrt(sumSq / (3.0 * pixels)) / std::max(meanRef, 1e-6), static_cast<double>(bad) / pixels};
+    return worst;
 }
 
-class ImageRegression : public test::GpuTest, public ::testing::WithParamInterface<ImageCase> {};
+class ImageRegression : public test::GpuTest, public ::testing::WithParamInterface<ImageCase> {
+protected:
+    RgbaImage render(const scene::Scene& s, uint32_t spp, uint32_t seed, const BuildOptions& bvh = {}) {
+        const ImageCase& c = GetParam();
+        PathTracerSettings settings;
+        settings.width = c.width;
+        settings.height = c.height;
+        settings.samplesPerPixel = spp;
+        settings.seed = seed;
+        settings.maxDepth = c.maxDepth;
+        WavefrontRenderer renderer(ctx(), bvh);
+        return renderer.render(s, RgbaImage{}, settings, nullptr, nullptr).beauty;
+    }
+    scene::Scene load() {
+        const ImageCase& c = GetParam();
+        scene::LoadOptions options;
+        options.aspect = static_cast<float>(c.width) / static_cast<float>(c.height);
+        return scene::loadScene(c.scene, options);
+    }
+};
 
-TEST_P(ImageRegression, MatchesReference) {
+TEST_P(ImageRegression, MatchesReferenceWithinItsNoise) {
     const ImageCase& c = GetParam();
-    scene::LoadOptions load;
-    load.aspect = static_cast<float>(c.settings.width) / static_cast<float>(c.settings.height);
-    scene::Scene scene = scene::loadScene(c.scene, load);
-    PreviewRenderer renderer(ctx(), BuildOptions{});
-    RgbaImage result = renderer.render(scene, c.settings, nullptr, nullptr);
-    auto refPath = refDir() / (std::string(c.name) + ".exr");
+    const scene::Scene s = load();
+    const auto refPath = refDir() / (std::string(c.name) + ".exr");
     if (std::getenv("RT_UPDATE_IMAGE_REFS")) {
-        writeExr(refPath, result, ExrPixelType::Float, {{"rendertool/reference", c.name}});
-        GTEST_SKIP() << "wrote " << refPath;
+        RgbaImage reference = render(s, c.referenceSpp, kReferenceSeed);
+        RgbaImage noisy = render(s, c.testSpp, kNoiseSeed);
+        const double noise = compareImages(noisy, reference).relativeMse;
+        writeExr(refPath, reference, ExrPixelType::Float,
+                 {{"rendertool/reference", c.name},
+                  {"rendertool/reference_spp", std::to_string(c.referenceSpp)},
+                  {"rendertool/test_spp", std::to_string(c.testSpp)},
+                  {"rendertool/noise_relative_mse", std::to_string(noise)}});
+        GTEST_SKIP() << "wrote " << refPath << " (noise relative MSE at " << c.testSpp << " spp: " << noise << ")";
     }
     ASSERT_TRUE(std::filesystem::exists(refPath)) << refPath << " is missing; see the header of this file";
-    RgbaImage reference = readExr(refPath);
+    ExrMetadata metadata;
+    RgbaImage reference = readExr(refPath, &metadata);
+    double noise = 0;
+    for (const auto& [key, value] : metadata)
+        if (key == "rendertool/noise_relative_mse") noise = std::stod(value);
+    ASSERT_GT(noise, 0.0) << refPath << " records no noise level; regenerate it";
+
+    RgbaImage result = render(s, c.testSpp, kTestSeed);
     ASSERT_EQ(result.width, reference.width);
     ASSERT_EQ(result.height, reference.height);
-    RgbaImage difference;
-    Comparison cmp = compare(result, reference, &difference);
-    if (cmp.relativeRmse > c.maxRelativeRmse || cmp.badPixelFraction > c.maxBadPixelFraction) {
-        auto outDir = std::filesystem::temp_directory_path() / "rendertool-image-failures";
+    const ImageDifference d = compareImages(result, reference);
+    const double z = meanDifferenceZ(result, reference);
+    if (!(d.relativeMse <= kNoiseFactor * noise) || !(z <= kMaxMeanZ)) {
+        const auto outDir = std::filesystem::temp_directory_path() / "rendertool-image-failures";
         std::filesystem::create_directories(outDir);
+        RgbaImage difference = result;
+        for (size_t i = 0; i < difference.rgba.size(); ++i)
+            difference.rgba[i] = (i % 4 == 3) ? 1.0f : std::abs(result.rgba[i] - reference.rgba[i]);
         writeExr(outDir / (std::string(c.name) + "-result.exr"), result, ExrPixelType::Float, {});
         writeExr(outDir / (std::string(c.name) + "-reference.exr"), reference, ExrPixelType::Float, {});
         writeExr(outDir / (std::string(c.name) + "-difference.exr"), difference, ExrPixelType::Float, {});
-        ADD_FAILURE() << c.name << ": relative RMSE " << cmp.relativeRmse << " (limit " << c.maxRelativeRmse
-                      << "), bad pixels " << 100 * cmp.badPixelFraction << "% (limit "
-                      << 100 * c.maxBadPixelFraction << "%); images in " << outDir;
+        ADD_FAILURE() << c.name << ": relative MSE " << d.relativeMse << " (limit " << kNoiseFactor * noise
+                      << " = " << kNoiseFactor << " x the recorded noise), mean " << d.meanA << " vs " << d.meanB
+                      << " (z " << z << ", limit " << kMaxMeanZ << "); images: " << outDir / c.name
+                      << "-{result,reference,difference}.exr";
     }
 }
 
-TEST_P(ImageRegression, SameSeedIsBitIdenticalAndBuildersAgree) {
-    const ImageCase& c = GetParam();
-    scene::Scene scene = scene::loadScene(c.scene, {});
-    PreviewRenderer karras(ctx(), BuildOptions{});
-    BuildOptions splitOptions;
-    splitOptions.builder = BuilderKind::SplitList;
-    PreviewRenderer split(ctx(), splitOptions);
-    RgbaImage a = karras.render(scene, c.settings, nullptr, nullptr);
-    RgbaImage b = karras.render(scene, c.settings, nullptr, nullptr);
-    RgbaImage d = split.render(scene, c.settings, nullptr, nullptr);
-    EXPECT_EQ(a.rgba, b.rgba);
-    EXPECT_EQ(a.rgba, d.rgba) << "the split-list tree must equal the Karras tree, so the image must too";
+// The closest hit does not depend on the tree (ties go to the smallest triangle id) and an any-hit answer is
+// a yes or no, so every builder renders the same pixels, and the same seed twice too.
+TEST_P(ImageRegression, EveryBuilderAndTheSameSeedGiveIdenticalPixels) {
+    const scene::Scene s = load();
+    RgbaImage karras = render(s, 1, kTestSeed);
+    EXPECT_EQ(karras.rgba, render(s, 1, kTestSeed).rgba);
+    BuildOptions split;
+    split.builder = BuilderKind::SplitList;
+    EXPECT_EQ(karras.rgba, render(s, 1, kTestSeed, split).rgba);
+    BuildOptions ploc;
+    ploc.builder = BuilderKind::Ploc;
+    EXPECT_EQ(karras.rgba, render(s, 1, kTestSeed, ploc).rgba);
 }
 
 const std::filesystem::path kShared = RT_SHARED_SCENES_DIR;
@@ -104,11 +139,9 @@ const std::filesystem::path kScenes = std::filesystem::path(RT_SOURCE_DIR) / "sc
 
 INSTANTIATE_TEST_SUITE_P(
     Scenes, ImageRegression,
-    ::testing::Values(ImageCase{"cornell_box_preview", kScenes / "cornell_box.gltf", {64, 48, 2, 1}, 0.02, 0.01},
-                      ImageCase{"chinesedragon_preview", kShared / "chinesedragon/chinesedragon.gltf", {64, 48, 2, 1},
-                                0.02, 0.01},
-                      ImageCase{"sampleroom_preview", kShared / "sampleroom/sampleroom.gltf", {64, 48, 2, 1}, 0.02,
-                                0.01}),
+    ::testing::Values(ImageCase{"cornell_box", kScenes / "cornell_box.gltf", 48, 48, 16, 1024, 5},
+                      ImageCase{"chinesedragon", kShared / "chinesedragon/chinesedragon.gltf", 48, 36, 16, 1024, 5},
+                      ImageCase{"sampleroom", kShared / "sampleroom/sampleroom.gltf", 48, 36, 16, 1024, 5}),
     [](const ::testing::TestParamInfo<ImageCase>& param) { return std::string(param.param.name); });
 
 }  // namespace
