@@ -20,6 +20,7 @@
 #include "engine/passes/pt_resolve_pass.h"
 #include "engine/passes/pt_shade_pass.h"
 #include "engine/passes/pt_trace_passes.h"
+#include "engine/passes/ray_ordered_trace_pass.h"
 #include "engine/passes/trace_gather_pass.h"
 #include "engine/render/interrupted.h"
 #include "engine/render/ray_reorder.h"
@@ -196,6 +197,8 @@ struct PtPipelines {
     PtResolvePass resolve;
     PtExtendPass extend;
     PtShadowPass shadow;
+    // The trace stages in a RayReorder's order (its TraceOrder), built the first time one hands them one.
+    std::unique_ptr<RayOrderedTracePass> ordered[2];  // extend, shadow
 
     PtPipelines(const Context& ctx, const PtLayouts& layouts, uint32_t features, const TracePassOptions& trace)
         : generate(ctx, layouts, features),
@@ -204,6 +207,15 @@ struct PtPipelines {
           resolve(ctx, layouts, features),
           extend(ctx, layouts, trace),
           shadow(ctx, layouts, trace) {}
+
+    const RayOrderedTracePass& orderedTrace(const Context& ctx, const PtLayouts& layouts, bool shadowStage) {
+        std::unique_ptr<RayOrderedTracePass>& p = ordered[shadowStage ? 1 : 0];
+        if (!p)
+            p = std::make_unique<RayOrderedTracePass>(
+                ctx, layouts, shadowStage ? RayOrderedTracePass::Stage::Shadow : RayOrderedTracePass::Stage::Extend,
+                extend.options());
+        return *p;
+    }
 };
 
 struct WavefrontRenderer::Impl {
@@ -351,6 +363,7 @@ PathTracerOutput WavefrontRenderer::render(const scene::Scene& scene, const Rgba
         rec.fill(fb.filmNormalDepth, 0);  // depth 0 = nothing hit yet (pt_accumulate)
     }
     rec.fill(fb.truncated, 0);
+    if (reorder_) reorder_->beginRender(settings.maxDepth);
     const auto renderStart = std::chrono::steady_clock::now();
     std::vector<uint32_t> counterWords(gpu::kPtCounterWords);
     for (uint64_t first = 0; first < totalPaths; first += batch) {
@@ -379,11 +392,15 @@ PathTracerOutput WavefrontRenderer::render(const scene::Scene& scene, const Rgba
                           gpu::kPtArgsExtendOrder, pp.extend.workgroupSize(), gpu::kPtArgsShade,
                           pp.shade.workgroupSize());
                 rec.barrier();
+                TraceOrder extendOrder;
                 if (reorder_) {
                     RayQueueView view{&fb.queueRays[current], &fb.queueSlots[current], nullptr, &fb.counters,
                                       currentWord, static_cast<uint32_t>(batch), bounce, false, scene.boundsMin,
                                       scene.boundsMax};
-                    reorder_->record(rec, view);
+                    view.traceWorkgroupSize = pp.extend.workgroupSize();
+                    view.stagePrefix = "pt/" + bounceName;
+                    view.traceStage = view.stagePrefix + "/extend";
+                    extendOrder = reorder_->record(rec, view);
                     rec.barrier();
                 }
                 TraceLaunch extendLaunch;
@@ -393,7 +410,12 @@ PathTracerOutput WavefrontRenderer::render(const scene::Scene& scene, const Rgba
                 extendLaunch.deviceRayCount = &fb.counters;
                 extendLaunch.deviceRayCountOffset = currentWord * 4;
                 extendLaunch.truncated = &fb.truncated;
-                pp.extend.record(rec, traceGeometry.view(), extendLaunch, fb.args, argsAddress, sets);
+                if (extendOrder.reordered())
+                    pp.orderedTrace(ctx, im.layouts, false)
+                        .record(rec, traceGeometry.view(), extendLaunch, *extendOrder.args, extendOrder.argsOffset,
+                                extendOrder.order, sets);
+                else
+                    pp.extend.record(rec, traceGeometry.view(), extendLaunch, fb.args, argsAddress, sets);
                 rec.barrier();
                 PtSets shadeSets = sets;
                 shadeSets.rays = fb.queueRays[current].set();
@@ -407,11 +429,15 @@ PathTracerOutput WavefrontRenderer::render(const scene::Scene& scene, const Rgba
                               gpu::kPtArgsShadowOrder, pp.shadow.workgroupSize(), gpu::kPtNoTexture, 1);
                 }
                 rec.barrier();
+                TraceOrder shadowOrder;
                 if (reorder_) {
                     RayQueueView view{&fb.shadowRays, &fb.shadowSlots, &fb.shadowContribution, &fb.counters,
                                       gpu::kPtCounterShadow, static_cast<uint32_t>(batch), bounce, true, scene.boundsMin,
                                       scene.boundsMax};
-                    reorder_->record(rec, view);
+                    view.traceWorkgroupSize = pp.shadow.workgroupSize();
+                    view.stagePrefix = "pt/" + bounceName;
+                    view.traceStage = view.stagePrefix + "/shadow";
+                    shadowOrder = reorder_->record(rec, view);
                     rec.barrier();
                 }
                 TraceLaunch shadowLaunch;
@@ -421,13 +447,21 @@ PathTracerOutput WavefrontRenderer::render(const scene::Scene& scene, const Rgba
                 shadowLaunch.deviceRayCount = &fb.counters;
                 shadowLaunch.deviceRayCountOffset = gpu::kPtCounterShadow * 4;
                 shadowLaunch.truncated = &fb.truncated;
-                pp.shadow.record(rec, traceGeometry.view(), shadowLaunch, fb.args, argsAddress, sets);
+                if (shadowOrder.reordered())
+                    pp.orderedTrace(ctx, im.layouts, true)
+                        .record(rec, traceGeometry.view(), shadowLaunch, *shadowOrder.args, shadowOrder.argsOffset,
+                                shadowOrder.order, sets);
+                else
+                    pp.shadow.record(rec, traceGeometry.view(), shadowLaunch, fb.args, argsAddress, sets);
                 rec.barrier();
             }
             pp.accumulate.record(rec, sets, push, pixels);
             rec.barrier();
         }
-        rec.submitAndWait(times);
+        StageTimes batchTimes;  // this batch's GPU times: for the reorder's measurements, then the run's
+        rec.submitAndWait(&batchTimes);
+        if (times) times->merge(batchTimes);
+        if (reorder_) reorder_->batchFinished(profiler ? &batchTimes : nullptr);
         fb.counters.download(counterWords.data(), counterWords.size() * 4);
         for (uint32_t b = 0; b <= settings.maxDepth; ++b) {
             st.extensionRays[b] += counterWords[gpu::kPtCounterBounceStats + 2 * b];

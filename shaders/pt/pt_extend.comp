@@ -13,14 +13,17 @@
 #define RT_TRACE_ALPHA_HOOK
 bool traceAlphaAccepts(uint triangleId, vec2 barycentrics) { return ptAlphaAccepts(triangleId, barycentrics); }
 #include "lib/traverse.glsl"
+#include "lib/raysort_order.glsl"  // kRaySortTraceOrder, spec constant 7
 
 layout(push_constant, scalar) uniform Push { TracePush pc; };
 
 void main() {
-    uint i = traceRayIndex(pc);
     uint count = min(pc.rayCount, UintArray(pc.rayCountAddress).v[0]);
+    // Queue order, or the ray sorter's (lib/raysort_order.glsl): the queue entry this invocation traces.
+    bool valid;
+    uint i = kRaySortTraceOrder ? raySortTraceEntry(pc, count, valid) : traceRayIndex(pc);
+    if (!kRaySortTraceOrder) valid = i < count;
     TraceCounters c = traceCountersZero();
-    bool valid = i < count;
     Ray ray = Ray(vec4(0.0), vec4(0.0, 0.0, 1.0, 0.0));
     if (valid) ray = traceLoadRay(i);
     bool truncated;
