@@ -9,6 +9,9 @@
 
 #include "app/version.h"
 #include "engine/io/exr_image.h"
+#include "engine/raysort/ray_sorter.h"
+#include "shaders/shared/pt.h"
+#include "shaders/shared/raysort.h"
 
 namespace rt {
 
@@ -55,6 +58,24 @@ std::string CliOptions::formattedExposure() const {
     return text;
 }
 
+std::string CliOptions::joinedSortQueues() const {
+    std::string joined;
+    for (const std::string& queue : sortQueues) joined += (joined.empty() ? "" : ",") + queue;
+    return joined;
+}
+
+RaySortSettings raySortSettings(const CliOptions& o) {
+    RaySortSettings s;
+    s.mode = parseRaySortMode(o.sortMode);
+    s.extensionQueue = std::find(o.sortQueues.begin(), o.sortQueues.end(), "extension") != o.sortQueues.end();
+    s.shadowQueue = std::find(o.sortQueues.begin(), o.sortQueues.end(), "shadow") != o.sortQueues.end();
+    s.fromBounce = o.sortFromBounce;
+    s.originBits = o.sortOriginBits;
+    s.dirBits = o.sortDirBits;
+    s.packetSize = o.packetSize;
+    return s;
+}
+
 std::vector<std::pair<std::string, std::string>> CliOptions::describe() const {
     return {
         {"scene", testPattern ? "(test pattern)" : scenePath.empty() ? RT_DEFAULT_SCENE : scenePath},
@@ -66,6 +87,12 @@ std::vector<std::pair<std::string, std::string>> CliOptions::describe() const {
         {"max_depth", std::to_string(maxDepth)},
         {"nee", noNee ? "off" : "on"},
         {"batch_paths", batchPaths == 0 ? "auto" : std::to_string(batchPaths)},
+        {"sort", sortMode},
+        {"sort_queues", joinedSortQueues()},
+        {"sort_from_bounce", std::to_string(sortFromBounce)},
+        {"sort_origin_bits", std::to_string(sortOriginBits)},
+        {"sort_dir_bits", std::to_string(sortDirBits)},
+        {"packet_size", std::to_string(packetSize)},
         {"bvh", bvhBuilder},
         {"morton_bits", mortonBits},
         {"centroid", centroid},
@@ -90,8 +117,8 @@ CliParseResult parseCommandLine(int argc, char** argv, CliOptions& o) {
     app.set_version_flag("--version", versionString(), "Print the version and git commit, then exit");
     app.get_formatter()->column_width(36);
 
-    const std::string scene = "Scene", rendering = "Rendering", output = "Output", device = "Device",
-                      diagnostics = "Diagnostics";
+    const std::string scene = "Scene", rendering = "Rendering", sorting = "Ray sorting", output = "Output",
+                      device = "Device", diagnostics = "Diagnostics";
     app.add_option("--scene,scene", o.scenePath, "glTF 2.0 scene (.gltf or .glb); default: the built-in Cornell box")
         ->group(scene)
         ->check(CLI::ExistingFile);
@@ -159,6 +186,35 @@ CliParseResult parseCommandLine(int argc, char** argv, CliOptions& o) {
         ->group(rendering)
         ->check(CLI::Range(1u, 64u));
 
+    app.add_option("--sort", o.sortMode,
+                   "Reorder the ray queues between bounces (Garanzha and Loop 2010): off, gl (hash, compress, "
+                   "sort, decompress, packets), direct (sort every ray's hash), morton (gl with an interleaved "
+                   "origin/direction key) or auto (gl where this run measures that it pays, per bounce and "
+                   "queue); the image does not depend on it")
+        ->group(sorting)
+        ->check(CLI::IsMember({"off", "gl", "direct", "morton", "auto"}));
+    app.add_option("--sort-queues", o.sortQueues, "The queues to sort, comma-separated: extension, shadow")
+        ->group(sorting)
+        ->type_name("LIST")
+        ->delimiter(',')
+        ->allow_extra_args(false)
+        ->check(CLI::IsMember({"extension", "shadow"}))
+        ->default_str("extension,shadow");
+    app.add_option("--sort-from-bounce", o.sortFromBounce, "Sort the queues of this bounce and later ones (0 = camera rays)")
+        ->group(sorting)
+        ->check(CLI::Range(0u, gpu::kPtMaxDepth));
+    app.add_option("--sort-origin-bits", o.sortOriginBits, "Bits per axis of the hash's origin grid over the scene box")
+        ->group(sorting)
+        ->check(CLI::Range(0u, gpu::kRaySortMaxOriginBits));
+    app.add_option("--sort-dir-bits", o.sortDirBits, "Bits per coordinate of the hash's direction-cube faces")
+        ->group(sorting)
+        ->check(CLI::Range(0u, gpu::kRaySortMaxDirBits));
+    app.add_option("--packet-size", o.packetSize,
+                   "Rays per packet at most (one trace work-group each, one hash); 0 = no packets: the trace "
+                   "takes work-group-sized blocks of the sorted order")
+        ->group(sorting)
+        ->check(CLI::Range(0u, raySortMaxPacketSize()));
+
     app.add_option("-o,--output", o.outputPath, "Output OpenEXR file (written to a temporary file, then renamed)")
         ->group(output);
     app.add_flag("--half", o.halfFloat, "Write half-float channels instead of 32-bit float")->group(output);
@@ -215,6 +271,17 @@ CliParseResult parseCommandLine(int argc, char** argv, CliOptions& o) {
         return {true, 2};
     }
     if (o.listDevices) return {};
+    if (o.sortMode != "off" && o.renderer != "pt") {
+        std::fprintf(stderr, "rendertool: error: --sort %s: only the path tracer (--renderer pt) sorts rays\n",
+                     o.sortMode.c_str());
+        return {true, 2};
+    }
+    try {
+        validate(raySortSettings(o));
+    } catch (const std::invalid_argument& e) {
+        std::fprintf(stderr, "rendertool: error: %s\n", e.what());
+        return {true, 2};
+    }
     if (!o.env.empty()) {
         if (std::string problem = checkEnvOption(o.env); !problem.empty()) {
             std::fprintf(stderr, "rendertool: error: --env: %s\n", problem.c_str());

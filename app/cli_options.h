@@ -9,6 +9,8 @@
 
 namespace rt {
 
+struct RaySortSettings;
+
 struct CliOptions {
     // Scene
     std::string scenePath;  // empty: the built-in default job
@@ -32,6 +34,14 @@ struct CliOptions {
     uint32_t maxDepth = 8;
     bool noNee = false;
     uint64_t batchPaths = 0;  // 0 = the device's batch size
+    // Ray sorting (engine/raysort/ray_sorter.h; the defaults are RaySortSettings'): --sort, --sort-queues,
+    // --sort-from-bounce, --sort-origin-bits, --sort-dir-bits, --packet-size
+    std::string sortMode = "off";
+    std::vector<std::string> sortQueues = {"extension", "shadow"};
+    uint32_t sortFromBounce = 1;
+    uint32_t sortOriginBits = 4;
+    uint32_t sortDirBits = 1;
+    uint32_t packetSize = 0;
     // Output
     std::string outputPath = "out.exr";
     bool halfFloat = false;
@@ -52,6 +62,7 @@ struct CliOptions {
     // The effective options, for the EXR metadata and the JSON report.
     std::vector<std::pair<std::string, std::string>> describe() const;
     std::string joinedAovs() const;         // "albedo,depth"
+    std::string joinedSortQueues() const;   // "extension,shadow"
     std::string formattedExposure() const;  // "%g": "0", "-1.5"
 };
 
@@ -69,5 +80,7 @@ std::string versionString();
 std::optional<std::array<float, 3>> parseRgb(const std::string& value);
 // Empty when --env's value is usable, else one sentence.
 std::string checkEnvOption(const std::string& value);
+// The ray sorter's settings the options ask for (checked by parseCommandLine).
+RaySortSettings raySortSettings(const CliOptions& options);
 
 }  // namespace rt

@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <chrono>
+#include <optional>
 #include <cstdio>
 
 #include "app/version.h"
 #include "engine/passes/test_pattern_pass.h"
 #include "app/progress_bar.h"
+#include "engine/raysort/ray_sorter.h"
 #include "engine/render/preview_renderer.h"
 #include "engine/render/wavefront_renderer.h"
 #include "engine/render/scene_fit.h"
@@ -109,7 +111,7 @@ std::string scenePathFor(const CliOptions& options) {
 
 namespace {
 
-void checkFrameFits(const Context& ctx, const scene::Scene& scene, const CliOptions& options, uint64_t frameBytes) {
+void checkFrameFits(const Context& ctx, const scene::Scene& scene, uint64_t frameBytes) {
     if (std::string problem = sceneFitProblem(scene, frameBytes, ctx.info()); !problem.empty())
         throw std::runtime_error(problem);
 }
@@ -126,7 +128,7 @@ RenderResult runPreview(const Context& ctx, const CliOptions& options, scene::Sc
             std::to_string(PreviewRenderer::maxPixels(ctx)) + " that " + ctx.info().name +
             " can trace in one batch (maxTexelBufferElements " +
             std::to_string(ctx.info().maxTexelBufferElements) + "); render a smaller image");
-    checkFrameFits(ctx, scene, options, pixels * 64);  // rays, hits, image
+    checkFrameFits(ctx, scene, pixels * 64);  // rays, hits, image
 
     BuildOptions bvhOptions = buildOptionsFrom(options);
     PreviewRenderer renderer(ctx, bvhOptions);
@@ -173,9 +175,17 @@ RenderResult runPathTracer(const Context& ctx, const CliOptions& options, scene:
     settings.batchPaths = options.batchPaths;
     const uint64_t batch = WavefrontRenderer::batchPathsFor(ctx, settings);
     const uint64_t pixels = uint64_t{options.width} * options.height;
-    checkFrameFits(ctx, scene, options, batch * WavefrontRenderer::bytesPerPath() + pixels * 16 * 6);
+    const RaySortSettings sortSettings = raySortSettings(options);
+    const uint64_t sortBytes =
+        sortSettings.mode == RaySortMode::Off ? 0 : batch * RaySorter::bytesPerRay(sortSettings);
+    checkFrameFits(ctx, scene, batch * WavefrontRenderer::bytesPerPath() + pixels * 16 * 6 + sortBytes);
 
     WavefrontRenderer renderer(ctx, buildOptionsFrom(options));
+    std::optional<RaySorter> sorter;
+    if (sortSettings.mode != RaySortMode::Off) {
+        sorter.emplace(ctx, sortSettings);
+        renderer.setRayReorder(&*sorter);
+    }
     if (!options.noWarmup) {
         const double pipelinesBefore = ctx.pipelineCreateMs();
         auto start = std::chrono::steady_clock::now();
@@ -197,6 +207,13 @@ RenderResult runPathTracer(const Context& ctx, const CliOptions& options, scene:
         scene, environmentMap, settings, &profiler, &result.times, &stats,
         [&](uint64_t done, uint64_t, uint64_t rays) { bar.update(done, rays, msSince(renderStart) / 1000.0); });
     bar.finish();
+    if (!options.quiet)
+        std::printf("path tracer: %u batch%s of up to %llu paths in flight (%.1f MiB of batch and film buffers), "
+                    "%.3g M rays, %.3g Mrays/s over %.0f ms\n",
+                    stats.batches, stats.batches == 1 ? "" : "es", static_cast<unsigned long long>(stats.batchPaths),
+                    static_cast<double>(stats.frameBytes) / (1 << 20), static_cast<double>(stats.raysTraced()) / 1e6,
+                    stats.renderMs > 0 ? static_cast<double>(stats.raysTraced()) / (stats.renderMs * 1e3) : 0.0,
+                    stats.renderMs);
 
     for (uint32_t b = 0; b < stats.extensionRays.size(); ++b) {
         const std::string bounce = "pt/bounce" + std::to_string(b);
@@ -253,6 +270,14 @@ RenderResult runPathTracer(const Context& ctx, const CliOptions& options, scene:
                                      static_cast<double>(stats.extensionRays[b]));
         result.counters.emplace_back("pt/bounce" + std::to_string(b) + "/shadow_rays",
                                      static_cast<double>(stats.shadowRays[b]));
+    }
+    if (sorter) {
+        // Every queue's decision (auto: what it measured and chose), as counters and, unless quiet, a list.
+        for (auto& counter : sorter->counters()) result.counters.push_back(std::move(counter));
+        result.counters.emplace_back("sort/device_bytes", static_cast<double>(sorter->deviceBytes()));
+        const std::string summary = sorter->summary();
+        if (!options.quiet && !summary.empty())
+            std::printf("ray sorting (--sort %s):\n%s", raySortModeName(sortSettings.mode), summary.c_str());
     }
     return result;
 }
