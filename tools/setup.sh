@@ -11,6 +11,7 @@ packages=(
     glslang-tools spirv-tools
     libglm-dev libtinygltf-dev nlohmann-json3-dev libstb-dev libopenexr-dev libcli11-dev
     libgtest-dev libembree-dev
+    python3-numpy python3-matplotlib python3-distributed python3-skimage
 )
 missing=()
 for p in "${packages[@]}"; do
