@@ -51,6 +51,21 @@ if(Python3_Interpreter_FOUND)
     set_tests_properties(MitsubaTools.Render PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 
+# unit: the batch timing runs and the comparison report (tools/batch, tools/comparison.py). They use
+# Debian's python3-numpy, -matplotlib, -distributed and -skimage (tools/setup.sh), which only Debian's own
+# interpreter imports, so they run under /usr/bin/python3 whatever python3 comes first on the PATH. The
+# runner and Dask tests render with tests/tools/fake_rendertool.py, plus a few tiny images with rendertool.
+find_program(RT_DEBIAN_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(RT_DEBIAN_PYTHON3)
+    foreach(part Runner Report Dask)
+        string(TOLOWER ${part} file)
+        add_test(NAME BatchTools.${part}
+                 COMMAND ${RT_DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_batch_${file}.py
+                         ${PROJECT_SOURCE_DIR} $<TARGET_FILE_DIR:rendertool>)
+        set_tests_properties(BatchTools.${part} PROPERTIES LABELS unit TIMEOUT 180)
+    endforeach()
+endif()
+
 if(RT_BUILD_FUZZERS)
     add_subdirectory(fuzz)
 endif()
