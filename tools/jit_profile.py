@@ -14,9 +14,10 @@ its hottest 64-byte windows; the annotated listings (samples per instruction) go
 
 Needs perf and objdump (Debian: linux-perf, binutils) and permission to read the child's memory (root, or
 kernel.yama.ptrace_scope = 0). Samples land a few instructions after the one that stalled (skid): a
-load that misses shows as time on the instruction after it. docs/trace.md ("Round 7") and docs/bvh.md
-("Round 3") show what the listings revealed: per-lane loops for every buffer-reference access, texel
-fetches as called functions, and single-use vector chains scalarized into those loops.
+load that misses shows as time on the instruction after it. docs/trace.md ("What lavapipe does with a
+traversal loop") and docs/bvh.md ("What llvmpipe makes of a memory access") show what the listings
+revealed: per-lane loops for every buffer-reference access, texel fetches as called functions, and
+single-use vector chains scalarized into those loops.
 """
 import argparse
 import bisect

@@ -45,7 +45,7 @@ struct BuildOptions {
     MortonLattice lattice = MortonLattice::Cube;
     // Also report each node's parent link (Bvh::parents, BvhHost::parents). Nothing in the renderer reads
     // them: traversal walks down with a stack, and no pass refits. Off, the karras pass skips their store,
-    // about 8 % of spheres-1M's bvh/hierarchy (docs/bvh.md, "Round 4"), and Bvh::parents is 0; split-list,
+    // about 8% of spheres-1M's bvh/hierarchy (docs/bvh.md "Parent links"), and Bvh::parents is 0; split-list,
     // PLOC and --max-leaf-size builds still make them for their own passes but do not report them. Embree's
     // builders, the bench's baseline, make none.
     bool parentLinks = false;

@@ -58,7 +58,7 @@ struct LbvhBuilderTuning {
     // device's choice (on for CPU devices, where it was measured).
     std::optional<bool> fuseSortHistogram;
     // bvh/sort reads its input codes through texel views of bvh/keys and bvh/keys-alt (RadixKeyTexels);
-    // unset = the device's choice (on for CPU devices, where it was measured; docs/bvh.md, "Round 5").
+    // unset = the device's choice (on for CPU devices, where it was measured; docs/bvh.md, "Texel reads").
     std::optional<bool> sortKeysFromTexels;
     // karras: lbvh_bottom_up reads the sorted codes through a texel view of bvh/keys, and karras-top-down's
     // searches do; unset = the device's choice (on for CPU devices, where it was measured).
@@ -72,12 +72,12 @@ struct LbvhBuilderTuning {
     uint32_t hierarchyRowsPerSubgroup = 0;
     // karras: the climb's visit exchange is a 32-bit imageAtomicExchange on a storage texel view of the visit
     // words, with each child's far end stored beside them, instead of a 64-bit atomic by address; unset =
-    // the device's choice (on for CPU devices, where it was measured; docs/bvh.md, "Round 6").
+    // the device's choice (on for CPU devices, where it was measured; docs/bvh.md, "The visit exchange").
     std::optional<bool> hierarchyVisitsAsTexels;
 };
 
 // bvh/sort's digit width by default: 10 bits (3 passes) for 30-bit codes on CPU devices, where a pass costs
-// more than a 4x longer histogram (docs/bvh.md, "Round 3"); else 8.
+// more than a 4x longer histogram (docs/bvh.md, "Sort digit width"); else 8.
 uint32_t defaultSortDigitBits(const Context& ctx, uint32_t mortonBits);
 
 class LbvhBuilder {

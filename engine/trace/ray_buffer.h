@@ -7,7 +7,7 @@
 // Why texels: on lavapipe a texelFetch gathers the 8 lanes' 16-byte halves with independent, branch-free
 // loads, where a buffer-reference load is one loop over the lanes, testing each lane's mask, per 64-bit
 // word. Reading the ray as two texels instead of four 64-bit words traced 1.03-1.45x as fast, most on small
-// scenes where the per-ray work is a large share (docs/trace.md, "Round 9").
+// scenes where the per-ray work is a large share (docs/trace.md, "Rays through texel views").
 #include <vulkan/vulkan.h>
 
 #include <cstdint>

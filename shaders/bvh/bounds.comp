@@ -5,7 +5,7 @@
 // barriers are needed.
 // Triangle boxes and centre points are not stored: bvh/morton and the leaf steps of the hierarchy passes
 // recompute them from the geometry texels (lib/geometry_texels.glsl), which on this machine costs less
-// than a 48-byte write here and the reads there (docs/bvh.md, "Round 2").
+// than a 48-byte write here and the reads there (docs/bvh.md, "Memory traffic").
 // When every vertex belongs to a triangle (GpuSceneGeometry::everyVertexUsed, true for loaded scenes), the
 // union of the triangles' boxes is the box of the vertices: specialization constant 2 then reduces over
 // the vertices, one sequential texel each instead of a triangle and three gathered vertices (bvh/bounds

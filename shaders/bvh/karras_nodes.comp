@@ -26,7 +26,7 @@ layout(push_constant, scalar) uniform Push { BvhKarrasNodesPush pc; };
 
 // The sorted keys as RG32UI texels (CPU devices, LbvhBuilderTuning::hierarchyKeysFromTexels): llvmpipe
 // gathers a texel fetch in one unrolled sequence, where a load by address loops over the lanes
-// (docs/bvh.md, "Round 5"), and the searches below load about 3 log2 n keys per thread.
+// (docs/bvh.md, "Texel reads"), and the searches below load about 3 log2 n keys per thread.
 layout(constant_id = 3) const bool kKeysFromTexels = false;
 layout(set = 0, binding = 0) uniform usamplerBuffer sortedKeyTexels;
 

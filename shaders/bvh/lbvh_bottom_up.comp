@@ -50,7 +50,7 @@ layout(constant_id = 4) const bool kCollapse = false;
 // whole node array, rather than through pc.nodes. llvmpipe makes every buffer-reference access one loop
 // over the lanes per component, but a descriptor-bound storage-buffer access one loop for all its
 // components: a slot's 32 bytes are one u64vec4 instead of four 64-bit words, and spheres-1M bvh/hierarchy
-// went from 46 to 37 ms (docs/bvh.md, "Round 3"). False when the node array is larger than two of the
+// went from 46 to 37 ms (docs/bvh.md, "Slot bindings"). False when the node array is larger than two of the
 // device's maxStorageBufferRange (lavapipe: 128 MiB each, about 4M triangles in all); the bindings then
 // cover a prefix, unused.
 layout(constant_id = 5) const bool kSlotsThroughBinding = true;
@@ -79,7 +79,7 @@ layout(set = 1, binding = 1, std430) coherent buffer NodeSlotsHigh { u64vec4 slo
 // makeSlotSet. On lavapipe every buffer-reference load is a loop over the 8 lanes whose passes wait on each
 // other (each stores its lane into the result vector on the stack, then reloads the vector, which the CPU
 // cannot forward); a texel fetch gathers with independent loads, and a uniform buffer read at a constant
-// offset is one scalar load. spheres-1M bvh/hierarchy x0.90-0.93 (docs/bvh.md, "Round 5").
+// offset is one scalar load. spheres-1M bvh/hierarchy x0.90-0.93 (docs/bvh.md, "Texel reads").
 layout(constant_id = 9) const bool kKeysFromTexels = false;
 layout(set = 1, binding = 2) uniform usamplerBuffer sortedKeyTexels;
 layout(set = 1, binding = 3, std140) uniform HeaderBinding { BvhBuildHeader header; } headerBinding;
@@ -96,7 +96,7 @@ layout(set = 1, binding = 4, rgba32ui) coherent readonly uniform uimageBuffer no
 // the far end of child `side` (0 left, 1 right), stored before the exchange that publishes it. On
 // lavapipe an atomic with a result is a loop over the lanes either way, but the image atomic's loop
 // costs less than the buffer reference's: with the far end's extra store and imageLoad (a gather),
-// spheres-1M bvh/hierarchy x0.84-0.85 (docs/bvh.md, "Round 6").
+// spheres-1M bvh/hierarchy x0.84-0.85 (docs/bvh.md, "The visit exchange").
 layout(constant_id = 12) const bool kVisitsAsTexels = false;
 layout(set = 1, binding = 5, r32ui) coherent uniform uimageBuffer visitTexels;
 
@@ -402,7 +402,7 @@ void main() {
     // Each lane climbs from its row-A node, then from its row-B node: the loop runs as many iterations as
     // the busiest lane's two climbs together, where two subgroups would each run their own busiest climb.
     // On lavapipe an iteration costs the same for idle lanes (the visit exchange's lane loop stalls on
-    // each): spheres-1M bvh/hierarchy x0.93-0.95 with two rows (docs/bvh.md, "Round 5").
+    // each): spheres-1M bvh/hierarchy x0.93-0.95 with two rows (docs/bvh.md, "Two rows of leaves").
     bool root = a.root || b.root;
     uint rootHeight = a.root ? a.height : b.height;
     Climber c = a.climb ? a : b;

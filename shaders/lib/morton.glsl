@@ -23,7 +23,7 @@ uint64_t mortonSpread3(uint v) {
 }
 
 // The same for the low 10 bits in 32-bit arithmetic: for 30-bit codes, LLVM keeps this in vector registers
-// on llvmpipe, where it scalarized the 64-bit chain lane by lane (docs/bvh.md, "Round 3").
+// on llvmpipe, where it scalarized the 64-bit chain lane by lane (docs/bvh.md, "32-bit Morton arithmetic").
 uint mortonSpread3x10(uint v) {
     v &= 0x3FFu;
     v = (v | (v << 16)) & 0x030000FFu;

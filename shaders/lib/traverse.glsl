@@ -24,7 +24,7 @@
 // A fifth, kTraceLoopPacket (below), traverses the subgroup as one packet: 0.26-0.74x of speculative here.
 // A 4-wide copy of the tree (grandchildren per node, 8 texels, sorted children, block stack) halved the
 // node visits but ran at 0.50-1.02x of this loop (docs/trace.md, "A 4-wide node copy"): not kept.
-// Any-hit rays take the children in stored order instead of nearer first (round 3, docs/trace.md): shadow
+// Any-hit rays take the children in stored order instead of nearer first (docs/trace.md, "Node step"): shadow
 // rays 1.06-1.38x (paired medians), dragon shadow nodes/ray 48.1 -> 44.3. Measured and not kept: negDir and
 // the slab bias recomputed from invDir (fewer live registers, ~0.95x), one atomicExchange for the shared
 // stack's push and pop (0.7-1.1x), a per-lane break for any-hit (dragon shadow 0.6x), 3 queue slots (mixed).
