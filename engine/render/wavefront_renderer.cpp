@@ -261,9 +261,9 @@ uint64_t WavefrontRenderer::batchPathsFor(const Context& ctx, const PathTracerSe
     batch = std::min(batch, total);
     batch = std::min<uint64_t>(batch, ctx.info().maxTexelBufferElements / gpu::kTraceTexelsPerRay);
     batch = std::min(batch, pixels * kMaxBatchSamplesPerPixel);
-    // A quarter of the device's memory at most (the scene and its BVH need the rest), and never a buffer
-    // past one allocation.
-    const uint64_t deviceBytes = ctx.info().deviceLocalBytes();
+    // A quarter of the memory the device can give at most (the scene and its BVH need the rest), and never
+    // a buffer past one allocation.
+    const uint64_t deviceBytes = deviceMemoryBudget(ctx.info()).bytes;
     if (deviceBytes > 0) batch = std::min(batch, std::max<uint64_t>(deviceBytes / 4 / bytesPerPath(), 1));
     if (ctx.info().maxMemoryAllocationSize > 0)
         batch = std::min<uint64_t>(batch, ctx.info().maxMemoryAllocationSize / sizeof(gpu::Ray));
