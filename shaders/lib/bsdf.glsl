@@ -313,7 +313,10 @@ BsdfSample bsdfSample(BsdfParams m, vec3 wo, vec3 u) {
     float pDiffuse, pMicrofacet;
     lobeChoice(s, o.z, pDiffuse, pMicrofacet);
     vec3 wi;
-    if (!BSDF_MICROFACET || u.z < pDiffuse) {
+    // A lobe whose probability is 0 is never chosen, even where pDiffuse = d / (d + 0) comes out a rounding
+    // below 1 (a fast division) and u.z lands above it.
+    bool diffuse = !BSDF_MICROFACET || (pDiffuse > 0.0 && (u.z < pDiffuse || !(pMicrofacet > 0.0)));
+    if (diffuse) {
         wi = sampleCosineHemisphere(u.xy);
         if (!BSDF_MICROFACET && !(pDiffuse > 0.0)) return result;
     } else {
@@ -326,8 +329,8 @@ BsdfSample bsdfSample(BsdfParams m, vec3 wo, vec3 u) {
         float pReflect, pTransmit;
         microfacetLobes(s, c, reflection, transmission, pReflect, pTransmit);
         // Transmission takes the rest of [0, 1), pTransmit = 1 - pReflect up to rounding.
-        bool reflects = uLobe < pReflect;
-        if (!reflects && !(pTransmit > 0.0)) return result;
+        bool reflects = uLobe < pReflect || !(pTransmit > 0.0);
+        if (!((reflects ? pReflect : pTransmit) > 0.0)) return result;
         float choice = pMicrofacet * (reflects ? pReflect : pTransmit);
         wi = reflect(-o, h);
         if (!BSDF_TRANSMISSION && !reflects) return result;

@@ -32,9 +32,11 @@ vec2 sampleConcentricDisk(vec2 u) {
 }
 
 // A direction of the z-up hemisphere with density cos(theta) / pi (Malley's method: the disk lifted).
+// A point on the disk's rim (u.x or u.y exactly 0) would lift to the horizon, where the pdf is 0 and the
+// sample is lost; z is kept at 1e-6 or above (a direction 1e-12 longer than unit, a negligible density change).
 vec3 sampleCosineHemisphere(vec2 u) {
     vec2 d = sampleConcentricDisk(u);
-    return vec3(d, sqrt(max(0.0, 1.0 - dot(d, d))));
+    return vec3(d, sqrt(max(1e-12, 1.0 - dot(d, d))));
 }
 
 // Solid-angle density of sampleCosineHemisphere; 0 below the horizon, where it never samples.
