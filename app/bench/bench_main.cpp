@@ -10,6 +10,7 @@
 #include "app/bench/bench_bvh.h"
 #include "app/bench/bench_common.h"
 #include "app/bench/bench_render.h"
+#include "app/bench/bench_sort.h"
 #include "app/bench/bench_trace.h"
 
 namespace {
@@ -24,6 +25,8 @@ const BenchCommand kCommands[] = {
     {"bvh", "GPU LBVH build (split list, Karras) per stage, SAH cost vs CPU binned SAH and Embree", rt::bench::runBvhBench},
     {"render", "The wavefront path tracer per scene: GPU time, samples/s, Mrays/s, stage shares; vs Mitsuba 3",
      rt::bench::runRenderBench},
+    {"sort", "Ray sorting (Garanzha and Loop 2010): its steps, traversal sorted vs unsorted, per bounce and queue",
+     rt::bench::runSortBench},
 };
 
 }  // namespace
