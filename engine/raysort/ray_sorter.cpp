@@ -16,6 +16,7 @@
 #include "engine/prims/radix_sort.h"
 #include "engine/prims/segmented_scan.h"
 #include "engine/prims/stream_compaction.h"
+#include "engine/raysort/auto_sort_policy.h"
 #include "engine/raysort/ray_sort_key.h"
 #include "engine/stats/stage_times.h"
 #include "engine/trace/ray_buffer.h"
@@ -139,8 +140,10 @@ struct RaySorter::Impl {
         bool seen = false;                  // handed over in the current batch
         bool sorted = false;                // and sorted
         uint32_t sortTries = 0, skipTries = 0;
+        bool trialPlanned = false;  // auto: sort in the next batch, as the trial (engine/raysort/auto_sort_policy.h)
         enum class Choice { Undecided, Sort, Skip } choice = Choice::Undecided;
     };
+    std::vector<MeasuredSortCost> sortCosts;  // auto: every timed sort of this render
     std::vector<QueueState> queues = std::vector<QueueState>(kStatSlots);
     bool anyLastSort = false;
     bool lastDirect = false;
@@ -181,6 +184,7 @@ KeyWidth RaySorter::keyWidth() const {
 void RaySorter::beginRender(uint32_t maxDepth) {
     (void)maxDepth;
     for (Impl::QueueState& q : impl_->queues) q = Impl::QueueState{};
+    impl_->sortCosts.clear();
     impl_->retired.clear();
 }
 
@@ -216,8 +220,8 @@ TraceOrder RaySorter::record(CommandRecorder& rec, const RayQueueView& queue) {
     if (sortIt && settings_.mode == RaySortMode::Auto) {
         using Choice = Impl::QueueState::Choice;
         if (qs.choice == Choice::Undecided) {
-            // Try both, sorted first; then keep the faster (batchFinished decides).
-            sortIt = qs.sortTries == 0;
+            // Unsorted first (measured at no cost), then a sorted trial where batchFinished planned one.
+            sortIt = qs.skipTries > 0 && qs.sortTries == 0 && qs.trialPlanned;
             (sortIt ? qs.sortTries : qs.skipTries)++;
         } else {
             sortIt = qs.choice == Choice::Sort;
@@ -526,20 +530,54 @@ void RaySorter::batchFinished(const StageTimes* batchTimes) {
             r.unsortedTraceMs += trace->totalMs;
             r.timedUnsortedRays += w[0];
         }
+        if (settings_.mode == RaySortMode::Auto && q.sorted && trace && w[0] > 0) {
+            const StageStat* sortStat = batchTimes->find(q.sortStage);
+            if (sortStat) m.sortCosts.push_back({double(w[0]), sortStat->totalMs});
+        }
         if (settings_.mode == RaySortMode::Auto && q.choice == Choice::Undecided && q.sortTries > 0 &&
             q.skipTries > 0) {
-            // Sort when the sort and the sorted trace together took less time per ray than the unsorted
-            // trace; without both measurements (no profiler, or empty queues) keep the queue as it is.
-            bool sortPays = false;
-            if (r.timedSortedRays > 0 && r.timedUnsortedRays > 0)
-                sortPays = (r.sortMs + r.sortedTraceMs) / double(r.timedSortedRays) <
-                           r.unsortedTraceMs / double(r.timedUnsortedRays);
-            q.choice = sortPays ? Choice::Sort : Choice::Skip;
+            // Without both measurements (no profiler, or empty queues) the queue stays as it is.
+            q.choice = sortPaid(r.sortMs, r.sortedTraceMs, double(r.timedSortedRays), r.unsortedTraceMs,
+                                double(r.timedUnsortedRays))
+                           ? Choice::Sort
+                           : Choice::Skip;
         }
         q.seen = false;
         q.sorted = false;
     }
+    if (settings_.mode == RaySortMode::Auto) planAutoTrials();
     m.retired.clear();
+}
+
+// engine/raysort/auto_sort_policy.h: after each batch, which undecided queues get a sorted trial in the next
+// one, and which are kept unsorted without a trial (no sort could pay for them, or nothing was timed).
+void RaySorter::planAutoTrials() {
+    Impl& m = *impl_;
+    using Choice = Impl::QueueState::Choice;
+    Impl::QueueState* calibration = nullptr;
+    double calibrationMs = 0;
+    for (Impl::QueueState& q : m.queues) {
+        q.trialPlanned = false;
+        if (q.choice != Choice::Undecided || q.skipTries == 0 || q.sortTries > 0) continue;
+        const RaySortQueueReport& r = q.report;
+        if (r.timedUnsortedRays == 0) {
+            q.choice = Choice::Skip;
+            continue;
+        }
+        const double unsortedMsPerRay = r.unsortedTraceMs / double(r.timedUnsortedRays);
+        const double raysPerBatch = double(r.rays) / double(std::max<uint64_t>(r.batches, 1));
+        if (m.sortCosts.empty()) {
+            // No sort measured yet: the queue that traced longest calibrates the bound.
+            const double msPerBatch = unsortedMsPerRay * raysPerBatch;
+            if (!calibration || msPerBatch > calibrationMs) calibration = &q, calibrationMs = msPerBatch;
+            continue;
+        }
+        if (sortTrialCouldPay(m.sortCosts, raysPerBatch, unsortedMsPerRay))
+            q.trialPlanned = true;
+        else
+            q.choice = Choice::Skip;
+    }
+    if (calibration) calibration->trialPlanned = true;
 }
 
 std::vector<RaySortQueueReport> RaySorter::reports() const {

@@ -126,6 +126,8 @@ public:
     static uint64_t bytesPerRay(const RaySortSettings& settings);
 
 private:
+    void planAutoTrials();
+
     struct Impl;
     std::unique_ptr<Impl> impl_;
     RaySortSettings settings_;

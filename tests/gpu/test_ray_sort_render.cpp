@@ -65,7 +65,7 @@ TEST_F(RaySortRenderTest, EveryModeGivesTheImageOfNoSorting) {
     settings.samplesPerPixel = 4;
     settings.maxDepth = 4;
     settings.seed = 7;
-    settings.batchPaths = 24 * 24;  // 4 batches: auto tries sorting in the first, not in the second
+    settings.batchPaths = 24 * 24;  // 4 batches: auto traces unsorted, then tries sorting, then decides
     const RgbaImage reference = render(s, settings, nullptr);
 
     const Variant variants[] = {
@@ -87,24 +87,35 @@ TEST_F(RaySortRenderTest, EveryModeGivesTheImageOfNoSorting) {
         StageTimes times;
         const RgbaImage image = render(s, settings, &sorter, &times);
         expectSamePixels(image, reference, v.name);
-        // The sort ran: every queue of every bounce was sorted (auto: at least while trying).
-        uint32_t sortedQueues = 0;
+        // The sort ran: every queue of every bounce was sorted; auto traced each unsorted first, then
+        // decided every queue, with a sorted trial at least for the one that traced longest.
+        uint32_t queues = 0, triedQueues = 0;
         for (const RaySortQueueReport& r : sorter.reports()) {
             if (r.rays == 0) continue;
-            EXPECT_GE(r.sortedBatches, 1u)
-                << v.name << ": bounce " << r.bounce << (r.shadow ? " shadow" : "");
+            ++queues;
             if (v.mode == RaySortMode::Auto) {
-                EXPECT_TRUE(r.decided) << v.name << ": bounce " << r.bounce;
-                EXPECT_GT(r.timedSortedRays, 0u);
+                EXPECT_TRUE(r.decided) << v.name << ": bounce " << r.bounce << (r.shadow ? " shadow" : "");
                 EXPECT_GT(r.timedUnsortedRays, 0u);
+                EXPECT_LT(r.sortedBatches, 4u);
+                if (r.sortedBatches > 0) {
+                    EXPECT_GT(r.timedSortedRays, 0u);
+                    ++triedQueues;
+                }
             } else {
-                EXPECT_EQ(r.sortedBatches, 4u) << v.name;
+                EXPECT_EQ(r.sortedBatches, 4u) << v.name << ": bounce " << r.bounce << (r.shadow ? " shadow" : "");
             }
-            ++sortedQueues;
         }
-        EXPECT_GE(sortedQueues, 8u) << v.name << ": extension and shadow queues of bounces 0-3";
-        EXPECT_NE(times.find("pt/bounce1/sort/hash"), nullptr) << v.name;
-        EXPECT_NE(times.find("pt/bounce1/shadow_sort/hash"), nullptr) << v.name;
+        EXPECT_GE(queues, 8u) << v.name << ": extension and shadow queues of bounces 0-3";
+        if (v.mode == RaySortMode::Auto) {
+            EXPECT_GE(triedQueues, 1u);
+            bool hashed = false;
+            for (const StageStat& stage : times.stages())
+                hashed = hashed || stage.name.ends_with("sort/hash");
+            EXPECT_TRUE(hashed) << "auto's trials show their steps in the stage times";
+        } else {
+            EXPECT_NE(times.find("pt/bounce1/sort/hash"), nullptr) << v.name;
+            EXPECT_NE(times.find("pt/bounce1/shadow_sort/hash"), nullptr) << v.name;
+        }
     }
 }
 

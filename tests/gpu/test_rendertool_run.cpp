@@ -70,7 +70,9 @@ TEST(RendertoolRun, RendersTheDefaultJobWithMetadataAndTimings) {
         EXPECT_TRUE(names.count(stage)) << stage << " missing from\n" << report.dump(1);
     // Trace stages carry their rays: the camera rays are one per pixel sample.
     for (const auto& stage : report["stages"])
-        if (stage["name"] == "pt/bounce0/extend") EXPECT_EQ(stage["rays"].get<double>(), 40.0 * 24 * 2);
+        if (stage["name"] == "pt/bounce0/extend") {
+            EXPECT_EQ(stage["rays"].get<double>(), 40.0 * 24 * 2);
+        }
     EXPECT_EQ(report["counters"]["pt/bounce0/extension_rays"].get<double>(), 40.0 * 24 * 2);
     EXPECT_EQ(report["counters"]["scene/triangles"].get<double>(), 32.0);
     // The pipeline cache landed in the user cache directory, keyed by device and driver.
