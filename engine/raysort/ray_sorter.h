@@ -43,7 +43,12 @@ enum class RaySortMode {
 
 // The two ways the trace stage can use the sorted order: through the permutation, or with the queue's data
 // gathered into sorted order (every ray, slot and contribution moved twice: into a second buffer and back,
-// since shade and the next bounce read the queue in place).
+// since shade and the next bounce read the queue in place). Permutation is the default, being faster
+// overall: on sampleroom's diffuse bounces 1-3 (rendertool-bench sort --quick, direct keys, lavapipe on an
+// AMD EPYC Zen 3) gathering made the trace itself faster (0.78-0.81 of unsorted against 0.85-0.87 through
+// the permutation) but cost 44-53 ms per bounce where it saved 25-40, so sort plus trace came to
+// 1.06-1.09 of unsorted against 1.02-1.04. The sorted rays' loads are scattered either way; gathering
+// only moves the scatter into a pass of its own.
 enum class RayOrderUse {
     Permutation,  // the trace kernels read the queue entry at each sorted position (RaySortTraceOrder)
     Gather,       // the queue itself is permuted: rays, slots and contributions into sorted order, in place
