@@ -248,18 +248,32 @@ private:
 
     // ---- 1. the seed's cases -------------------------------------------------------------------------------
 
+    // The scene on the GPU, its LBVH (default options) and the trace geometry viewing it, built and gathered
+    // in one submit; kept together since the trace geometry borrows the tree's nodes.
+    struct BuiltGeometry {
+        GpuSceneGeometry scene;
+        LbvhBuilder builder;
+        std::unique_ptr<TraceGeometry> trace;
+        BuiltGeometry(Context& ctx, const scene::Scene& s)
+            : scene(GpuSceneGeometry::upload(ctx, s)), builder(ctx, BuildOptions{}) {}
+    };
+    std::unique_ptr<BuiltGeometry> buildGeometry(const scene::Scene& scene) {
+        auto built = std::make_unique<BuiltGeometry>(ctx_, scene);
+        built->builder.record(rec_, built->scene);
+        rec_.barrier();
+        built->trace = std::make_unique<TraceGeometry>(ctx_, rec_, gather_, traceGpuBvh(built->builder.bvh(), built->scene));
+        rec_.submitAndWait();
+        return built;
+    }
+
     void seedCases(const std::filesystem::path& file) {
         const uint32_t width = options_.quick ? 256 : 1024, height = options_.quick ? 192 : 768;
         scene::LoadOptions load;
         load.aspect = float(width) / float(height);
         const scene::Scene scene = scene::loadScene(file, load);
         const std::string name = sceneName(file);
-        GpuSceneGeometry gpuScene = GpuSceneGeometry::upload(ctx_, scene);
-        LbvhBuilder builder(ctx_, BuildOptions{});
-        builder.record(rec_, gpuScene);
-        rec_.barrier();
-        TraceGeometry geometry(ctx_, rec_, gather_, traceGpuBvh(builder.bvh(), gpuScene));
-        rec_.submitAndWait();
+        const auto built = buildGeometry(scene);
+        const TraceGeometry& geometry = *built->trace;
 
         const std::vector<gpu::Ray> primary = trace::makePrimaryRays(scene.camera, width, height);
         const std::vector<gpu::Hit> hits = traceClosest(primary, geometry);
@@ -600,12 +614,8 @@ private:
         renderer.setRayReorder(&capture);
         renderer.render(scene, {}, settings, nullptr, nullptr);
         renderer.setRayReorder(nullptr);
-        GpuSceneGeometry gpuScene = GpuSceneGeometry::upload(ctx_, scene);
-        LbvhBuilder builder(ctx_, BuildOptions{});
-        builder.record(rec_, gpuScene);
-        rec_.barrier();
-        TraceGeometry geometry(ctx_, rec_, gather_, traceGpuBvh(builder.bvh(), gpuScene));
-        rec_.submitAndWait();
+        const auto built = buildGeometry(scene);
+        const TraceGeometry& geometry = *built->trace;
         const RaySortSettings gl = statisticsSettings();
         RaySorter sorter(ctx_, gl);
         for (const QueueCapture::Queue& q : capture.queues()) {
