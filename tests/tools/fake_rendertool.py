@@ -4,9 +4,10 @@
 
 Its figures are deterministic functions of the options that change an image (scene, size, spp, depth,
 seed), so a cell gives the same counters and pixels on any worker and in any order; sorting options add
-`pt/bounceN/sort` stages but, like rendertool's, do not change the pixels. The environment steers it:
+`pt/bounceN/sort` stages but, like rendertool's, do not change the pixels, nor does --batch-paths. The
+timings report's options.argv gives the arguments it got. The environment steers it:
     FAKE_RENDERTOOL_COMMIT   the commit it reports (default fake0001)
-    FAKE_RENDERTOOL_SORT     1: it has --sort {off,morton} and --sort-origin-bits [0 - 32]
+    FAKE_RENDERTOOL_SORT     1: it has --sort {off,morton}, --sort-origin-bits [0 - 32] and --packet-size [0 - 64]
     FAKE_RENDERTOOL_SLEEP    seconds each render takes
     FAKE_RENDERTOOL_LOG      a file each render appends "pid ppid argv" to (when it starts)
     FAKE_RENDERTOOL_FAIL     a render whose scene path contains this text exits 1
@@ -38,6 +39,8 @@ Rendering:
   --max-depth UINT:UINT in [0 - 64]=8
                                     Bounces per path
   --bvh TEXT:{karras,ploc}=karras   BVH builder
+  --batch-paths UINT:UINT in [0 - 2147483648]=0
+                                    Paths in flight per batch
 {sort}
 Output:
   -o,--output TEXT=out.exr          Output OpenEXR file
@@ -52,6 +55,8 @@ Device:
 SORT_HELP = """  --sort TEXT:{off,morton}=off     Ray sorting between bounces
   --sort-origin-bits UINT:UINT in [0 - 32]=12
                                     Origin bits of the sort key
+  --packet-size UINT:UINT in [0 - 64]=0
+                                    Rays per packet
 """
 
 
@@ -153,10 +158,12 @@ def main():
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--max-depth", type=int, default=8)
     parser.add_argument("--bvh", choices=["karras", "ploc"], default="karras")
+    parser.add_argument("--batch-paths", type=int, default=0)
     parser.add_argument("--device")
     if has_sort:
         parser.add_argument("--sort", choices=["off", "morton"])
         parser.add_argument("--sort-origin-bits", type=int)
+        parser.add_argument("--packet-size", type=int)
     args = parser.parse_args()
     if not has_sort:
         args.sort = None

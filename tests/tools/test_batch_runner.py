@@ -7,6 +7,7 @@ float) against rendertool-compare --mean.
 Usage: test_batch_runner.py REPO_ROOT [APP_BUILD_DIR]
 """
 import csv
+import hashlib
 import json
 import os
 import pathlib
@@ -91,6 +92,38 @@ class HelpAndMatrixTest(unittest.TestCase):
     def test_presets_load_and_bad_matrices_say_why(self):
         for preset in ("quick", "full"):
             self.assertGreater(len(matrix.load(preset).cells()), 10)
+        # Both presets run rendertool-bench sort (quick with --quick); quick sweeps the packet size.
+        for preset, quick in (("quick", "on"), ("full", "off")):
+            benches = {c.options["bench"]: c for c in matrix.load(preset).cells() if c.kind == "bench"}
+            self.assertEqual(set(benches), {"bvh", "trace", "render", "sort"})
+            self.assertEqual((benches["sort"].options["quick"], benches["sort"].options["scenes"]), (quick, None))
+        quick = matrix.load("quick").cells()
+        packets = [c for c in quick if "packet-size" in c.groups]
+        self.assertEqual(sorted(c.options["packet_size"] for c in packets), ["0", "16", "64"])
+        self.assertTrue(all(c.options["sort"] == "gl" for c in packets))
+        self.assertLessEqual(len([c for c in quick if c.kind == "render"]), 21 + 19)
+        # The groups that sort take several batches per frame (quick: 160 x 120 x 4 paths in four), and their
+        # sorted cells are paired with unsorted runs that keep --batch-paths.
+        for preset, groups, paths in (("quick", {"sorting", "sort-parameters", "packet-size"}, 160 * 120 * 4),
+                                      ("full", {"sorting", "sort-parameters"}, 512 * 384 * 16)):
+            cells = [c for c in matrix.load(preset).cells() if groups & set(c.groups)]
+            self.assertTrue(cells)
+            self.assertTrue(all(paths // int(c.options["batch_paths"]) >= 4 for c in cells), preset)
+            self.assertEqual({c.paired for c in cells}, {True, False})
+            self.assertTrue(all(c.paired == (c.options["sort"] != "off") for c in cells))
+        self.assertEqual(160 * 120 * 4 // int(next(c for c in quick if "sorting" in c.groups).options["batch_paths"]), 4)
+        self.assertEqual(matrix.Cell("render", {"scene": CORNELL, "sort": "gl", "batch_paths": "19200"}).baseline_flags(
+            ["--sort", "gl", "--sort-queues", "extension", "--sort-from-bounce", "1", "--sort-dir-bits", "0",
+             "--batch-paths", "19200"]), ["--batch-paths", "19200"])
+        # packet_size is passed as --packet-size, within the range the binary's --help gives.
+        probe = binary.Binary.__new__(binary.Binary)
+        probe.commit, probe.options = "abc", binary.parse_help(
+            "  --sort TEXT:{off,gl,auto}=off  Ray sorting\n"
+            "  --packet-size UINT:UINT in [0 - 64]=0\n                                    Rays per packet\n")
+        flags, reason = matrix.Cell("render", {"scene": CORNELL, "sort": "gl", "packet_size": "16"}).render_flags(probe)
+        self.assertEqual((flags, reason), (["--sort", "gl", "--packet-size", "16"], None))
+        too_large = matrix.Cell("render", {"scene": CORNELL, "sort": "gl", "packet_size": "65"})
+        self.assertIn("--packet-size 65 is outside [0, 64]", too_large.render_flags(probe)[1])
         with tempfile.TemporaryDirectory() as d:
             with self.assertRaisesRegex(matrix.MatrixError, "resolution '8by6'"):
                 matrix.load(write_matrix(d, '[[group]]\nscene = ["a"]\nresolution = ["8by6"]\n'))
@@ -98,6 +131,8 @@ class HelpAndMatrixTest(unittest.TestCase):
                 matrix.load(write_matrix(d, 'colour = 1\n[[group]]\nscene = ["a"]\n'))
             with self.assertRaisesRegex(matrix.MatrixError, "no scene axis"):
                 matrix.load(write_matrix(d, '[[group]]\nbvh = ["karras"]\n'))
+            with self.assertRaisesRegex(matrix.MatrixError, "bench.sorting is not one of bvh, trace, render, sort"):
+                matrix.load(write_matrix(d, '[bench.sorting]\n'))
 
 
 class SerialRunTest(unittest.TestCase):
@@ -150,6 +185,62 @@ class SerialRunTest(unittest.TestCase):
         sorted_calls = [c for c in self.calls() if "--sort morton" in c]
         self.assertEqual(len(sorted_calls), 2 * 2 * 2 * 3)
         self.assertTrue(all("--sort-origin-bits" in c for c in sorted_calls))
+        # Each sorted run (warm-up included) comes after an unsorted one without any --sort flag (the off cells
+        # pass --sort off to a binary that has it).
+        self.assertEqual(len([c for c in self.calls()[12:] if "--sort" not in c]), 24)
+
+    def test_a_sorted_cell_alternates_with_unsorted_runs_of_the_same_command(self):
+        paired = write_matrix(self.path, f"""
+name = "paired"
+repetitions = 2
+warmup = 1
+[[group]]
+name = "sorting"
+scene = ["{CORNELL}"]
+sort = ["off", "morton"]
+sort_origin_bits = [8]
+packet_size = [16]
+resolution = ["8x6"]
+spp = [1]
+max_depth = [2]
+batch_paths = [12]
+""")
+        result = comparison("run", "--matrix", paired, "--rendertool", FAKE, "--serial", "--out", self.out,
+                            env=fake_env(FAKE_RENDERTOOL_LOG=self.log, FAKE_RENDERTOOL_SORT=1))
+        self.assertEqual(result.returncode, 0, result.stderr)
+        # The off cell's 3 runs, then the sorted cell's: warm-up unsorted, warm-up sorted, and per repetition
+        # the unsorted run, then the sorted one; the unsorted runs keep every flag but the sorting ones.
+        calls = [call.split()[2:] for call in self.calls()]
+        self.assertEqual(len(calls), 3 + 2 * 3)
+        self.assertEqual(["--sort" in c for c in calls[3:]], [False, True] * 3)
+        for unsorted, sorted_run in zip(calls[3::2], calls[4::2]):
+            self.assertEqual(sorted_run[sorted_run.index("--no-scene-stats") + 1:],
+                             ["--sort", "morton", "--sort-origin-bits", "8", "--packet-size", "16", "--width", "8",
+                              "--height", "6", "--spp", "1", "--max-depth", "2", "--batch-paths", "12"])
+            self.assertEqual(unsorted[unsorted.index("--no-scene-stats") + 1:],
+                             ["--width", "8", "--height", "6", "--spp", "1", "--max-depth", "2", "--batch-paths", "12"])
+        done, failed = runner.Store(self.out).load()
+        self.assertEqual((len(done), failed), (2, {}))
+        by_sort = {records[0]["cell"]["sort"]: records for records in done.values()}
+        for record in by_sort["off"]:
+            self.assertFalse([k for k in record if k.startswith("baseline")])
+        for record in by_sort["morton"]:
+            self.assertIn("--sort morton", record["options"]["argv"])  # the record's own run sorted
+            self.assertIn("pt/bounce1/sort", record["stages"])
+            self.assertEqual(set(record["baseline_stages"]), {n for n in record["stages"] if not n.endswith("/sort")})
+            self.assertAlmostEqual(record["stages"]["pt/bounce1/extend"]["total_ms"],
+                                   0.7 * record["baseline_stages"]["pt/bounce1/extend"]["total_ms"])
+            self.assertEqual(record["baseline_gpu_total_ms"], 12.0)
+            self.assertEqual(record["baseline_image_sha256"], record["image_sha256"])
+            self.assertNotIn("--sort", record["baseline_command"])
+        self.assertEqual([r["rep"] for r in by_sort["morton"]], [0, 1])
+        # The paired cell's key is not the one the runner gave it before pairing: old results are not mixed in.
+        cell = next(c for c in matrix.load(paired).cells() if c.options["sort"] == "morton")
+        unpaired = json.dumps({"cell": cell.identity(), "commit": "fake0001", "device": "default"}, sort_keys=True)
+        self.assertNotEqual(cell.key("fake0001"), hashlib.sha256(unpaired.encode()).hexdigest()[:16])
+        self.assertIn(cell.key("fake0001"), done)
+        off = next(c for c in matrix.load(paired).cells() if c.options["sort"] == "off")
+        self.assertIsNone(off.baseline_flags(["--batch-paths", "12"]))
 
     def test_an_interrupted_run_resumes_without_redoing_finished_cells(self):
         process = subprocess.Popen([sys.executable, str(COMPARISON), "run", "--matrix", str(self.matrix),

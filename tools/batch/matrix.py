@@ -18,10 +18,17 @@ given on the command line:
     [bench.bvh]           # rendertool-bench jobs; their JSON lines are kept with the cells' results
     scenes = ["shared:chinesedragon/chinesedragon.gltf"]
     builders = ["karras", "ploc"]
+    [bench.sort]          # one per subcommand: bvh, trace, render, sort (bench_quick adds --quick)
 
-Every other axis name is a rendertool option with '_' for '-' (seed = [1, 2] runs --seed 1 and --seed 2).
+Every other axis name is a rendertool option with '_' for '-' (seed = [1, 2] runs --seed 1 and --seed 2,
+batch_paths = [19200] runs --batch-paths 19200).
 The sorting parameters (origin bits, direction bits, packet size, queues, first bounce) mean nothing
 without sorting, so a cell with sort = "off" drops them, and the duplicates this makes are merged.
+
+A sorted cell (sort set and not "off") is paired: each of its runs follows a run of the same command
+without sorting (its flags less --sort and the sorting parameters, UNSORTED_FLAGS; the rest, such as
+--batch-paths, kept), so that sorted and unsorted frames are compared within one repetition rather than
+across cells timed minutes apart on a machine whose speed drifts. Its key says so (Cell.key).
 """
 import hashlib
 import itertools
@@ -38,7 +45,7 @@ AXES = ("scene", "bvh", "sort", *SORT_PARAMETERS, "resolution", "spp", "max_dept
 # A binary without --sort does not sort: for it, sort = "off" is what it does with no flag at all, so those
 # cells run today, and become the baseline of the sorted cells once --sort lands (the commit is in the key).
 IMPLICIT_WHEN_ABSENT = {"--sort": "off"}
-BENCH_KINDS = ("bvh", "trace", "render")
+BENCH_KINDS = ("bvh", "trace", "render", "sort")
 # rendertool-bench bvh's configuration names for the builders of --bvh (Morton code width 30, its default).
 BENCH_BVH_CONFIG = {"karras": "karras30", "karras-top-down": "karras-td30", "split-list": "split30",
                     "ploc": "ploc30"}
@@ -53,6 +60,12 @@ def flag(axis):
     return "--" + axis.replace("_", "-")
 
 
+# The flags a paired cell's unsorted runs leave out, each with its value: --sort and the sorting parameters
+# (--sort-origin-bits, --sort-dir-bits, --packet-size, --sort-queues, --sort-from-bounce). Without them
+# rendertool does not sort (--sort's default is off) and everything else about the frame stays the same.
+UNSORTED_FLAGS = (flag("sort"), *(flag(p) for p in SORT_PARAMETERS))
+
+
 class Cell:
     """One configuration to run: a rendertool render, or one rendertool-bench subcommand."""
 
@@ -65,14 +78,23 @@ class Cell:
         return json.dumps({"kind": self.kind, "options": self.options}, sort_keys=True)
 
     def key(self, commit):
-        """The cell's key in the raw results: its options, the binary's commit and the device asked for."""
-        text = json.dumps({"cell": self.identity(), "commit": commit,
-                           "device": self.options.get("device", "default")}, sort_keys=True)
+        """The cell's key in the raw results: its options, the binary's commit and the device asked for, and
+        for a sorted cell that its repetitions are paired with unsorted runs (so that results of the runner
+        before pairing, which hold none, are never taken for paired ones)."""
+        content = {"cell": self.identity(), "commit": commit, "device": self.options.get("device", "default")}
+        if self.paired:
+            content["paired"] = True
+        text = json.dumps(content, sort_keys=True)
         return hashlib.sha256(text.encode()).hexdigest()[:16]
 
     @property
     def device(self):
         return self.options.get("device") or "default"
+
+    @property
+    def paired(self):
+        """Whether the runner times this cell against unsorted runs of the same command: a sorted render cell."""
+        return self.kind == "render" and self.options.get("sort") not in (None, "off")
 
     def render_flags(self, binary):
         """(rendertool arguments after the scene, why the binary cannot run the cell or None)."""
@@ -93,6 +115,11 @@ class Cell:
                     return None, reason
                 args += [name, str(text)]
         return args, None
+
+    def baseline_flags(self, flags):
+        """The flags of the unsorted runs paired with this cell's FLAGS (render_flags'), or None when the
+        cell does not sort."""
+        return unsorted_flags(flags) if self.paired else None
 
     def describe(self):
         if self.kind == "bench":
@@ -143,6 +170,18 @@ class Matrix:
             cell = Cell("bench", options, ["bench"])
             found.setdefault(cell.identity(), cell)
         return list(found.values())
+
+
+def unsorted_flags(flags):
+    """FLAGS (a rendertool argument list of flag, value pairs) without the sorting ones and their values."""
+    out, index = [], 0
+    while index < len(flags):
+        if flags[index] in UNSORTED_FLAGS:
+            index += 2
+            continue
+        out.append(flags[index])
+        index += 1
+    return out
 
 
 def _as_list(value):

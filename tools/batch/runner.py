@@ -2,8 +2,11 @@
 
 Worker side, `run_cell(task)`: a plain dict in, a plain dict out (so that Dask can ship both): `warmup`
 untimed then `repetitions` timed runs of `rendertool SCENE --timings-json ...`, each run's figures as one
-record, and the first timed run's EXR. A rendertool-bench job runs once: the bench takes its own warm-up
-and median.
+record, and the first timed run's EXR. A sorted cell's task has `baseline_flags` (matrix.Cell.baseline_flags:
+its flags without the sorting ones): every run of it, warm-up included, comes right after a run of those
+flags, and each record adds that unsorted run's `baseline_stages`, `baseline_gpu_total_ms`,
+`baseline_image_sha256` and `baseline_process_wall_ms`, a pair timed seconds apart. A rendertool-bench job
+runs once: the bench takes its own warm-up and median.
 
 Client side, `Store`: the results folder (build/comparison/<matrix>/ by default)
 
@@ -90,29 +93,51 @@ def _base_record(task, kind):
             "cpu_model": cpu_model(), "cpus": os.cpu_count(), "load_average": os.getloadavg()[0]}
 
 
+def _render_once(command, task, rendertool, out_json):
+    """Runs COMMAND once: (process wall ms, its timings report), refusing a failed run or another commit's."""
+    started = time.monotonic()
+    result = subprocess.run(command, capture_output=True, text=True, timeout=task.get("timeout"))
+    wall_ms = (time.monotonic() - started) * 1e3
+    if result.returncode != 0:
+        raise RuntimeError(f"rendertool exited with status {result.returncode}: {_tail(result.stderr)}")
+    with open(out_json) as f:
+        report = json.load(f)
+    if report.get("commit") != task["commit"]:
+        raise RuntimeError(f"{rendertool} is now commit {report.get('commit')}, the run is for commit "
+                           f"{task['commit']} (was it rebuilt during the run?)")
+    return wall_ms, report
+
+
 def _run_render(task):
     rendertool = _worker_binary(task, "rendertool")
     _check_commit(rendertool, task["commit"])
     scene = scenes.resolve(task["options"]["scene"])
+    baseline_flags = task.get("baseline_flags")
     records, image = [], None
     with tempfile.TemporaryDirectory(prefix="rt-cell-") as tmp:
-        out_exr, out_json = os.path.join(tmp, "out.exr"), os.path.join(tmp, "timings.json")
-        command = [str(rendertool), str(scene), "-o", out_exr, "--timings-json", out_json, "-q",
-                   "--no-scene-stats", *task["flags"]]
+        def command(flags, name):
+            out_exr, out_json = os.path.join(tmp, f"{name}.exr"), os.path.join(tmp, f"{name}.json")
+            return [str(rendertool), str(scene), "-o", out_exr, "--timings-json", out_json, "-q",
+                    "--no-scene-stats", *flags], out_exr, out_json
+
+        sorted_run = command(task["flags"], "out")
+        unsorted_run = command(baseline_flags, "unsorted") if baseline_flags is not None else None
         for run in range(task["warmup"] + task["repetitions"]):
-            started = time.monotonic()
-            result = subprocess.run(command, capture_output=True, text=True, timeout=task.get("timeout"))
-            wall_ms = (time.monotonic() - started) * 1e3
-            if result.returncode != 0:
-                raise RuntimeError(f"rendertool exited with status {result.returncode}: {_tail(result.stderr)}")
+            # The unsorted run first, then the sorted one: the pair's two frames are seconds apart.
+            baseline = None
+            if unsorted_run:
+                base_wall_ms, base_report = _render_once(unsorted_run[0], task, rendertool, unsorted_run[2])
+                if run >= task["warmup"]:
+                    baseline = {"baseline_stages": _stages(base_report),
+                                "baseline_gpu_total_ms": base_report.get("gpu_total_ms"),
+                                "baseline_image_sha256": exr.pixel_hash(exr.read(unsorted_run[1])),
+                                "baseline_process_wall_ms": base_wall_ms,
+                                "baseline_command": [os.path.basename(unsorted_run[0][0]), *unsorted_run[0][1:2],
+                                                     *baseline_flags]}
+            wall_ms, report = _render_once(sorted_run[0], task, rendertool, sorted_run[2])
             if run < task["warmup"]:
                 continue
-            with open(out_json) as f:
-                report = json.load(f)
-            if report.get("commit") != task["commit"]:
-                raise RuntimeError(f"{rendertool} is now commit {report.get('commit')}, the run is for commit "
-                                   f"{task['commit']} (was it rebuilt during the run?)")
-            pixels = exr.read(out_exr)
+            pixels = exr.read(sorted_run[1])
             record = _base_record(task, "rep")
             record.update({
                 "rep": run - task["warmup"], "time": now(), "commit": report.get("commit"),
@@ -121,10 +146,12 @@ def _run_render(task):
                 "process_wall_ms": wall_ms, "wall_ms": report.get("wall_ms"),
                 "gpu_total_ms": report.get("gpu_total_ms"), "stages": _stages(report),
                 "counters": report.get("counters", {}), "image_sha256": exr.pixel_hash(pixels),
-                "command": [os.path.basename(command[0]), *command[1:2], *task["flags"]]})
+                "command": [os.path.basename(sorted_run[0][0]), *sorted_run[0][1:2], *task["flags"]]})
+            if baseline:
+                record.update(baseline)
             records.append(record)
             if image is None:
-                with open(out_exr, "rb") as f:
+                with open(sorted_run[1], "rb") as f:
                     image = f.read()
     return records, image
 
@@ -320,11 +347,16 @@ def plan(matrix, rendertool, bench, store, repetitions=None, timeout=None):
         if key in done and (cell.kind == "bench" or sum(r["type"] == "rep" for r in done[key]) >= wanted):
             finished += 1  # a cell kept with fewer repetitions than now asked for runs again, whole
             continue
-        tasks.append({"key": key, "attempt": uuid.uuid4().hex[:12], "kind": cell.kind, "options": cell.options,
-                      "groups": cell.groups, "flags": flags, "commit": info.commit, "rendertool": str(rendertool),
-                      "rendertool_bench": str(bench), "warmup": matrix.warmup,
-                      "repetitions": repetitions or matrix.repetitions, "timeout": timeout,
-                      "describe": cell.describe()})
+        task = {"key": key, "attempt": uuid.uuid4().hex[:12], "kind": cell.kind, "options": cell.options,
+                "groups": cell.groups, "flags": flags, "commit": info.commit, "rendertool": str(rendertool),
+                "rendertool_bench": str(bench), "warmup": matrix.warmup,
+                "repetitions": repetitions or matrix.repetitions, "timeout": timeout,
+                "describe": cell.describe()}
+        baseline = cell.baseline_flags(flags) if cell.kind == "render" else None
+        if baseline is not None:
+            task["baseline_flags"] = baseline  # a sorted cell: each run paired with an unsorted one
+            task["describe"] += " (paired)"
+        tasks.append(task)
     return info, tasks, skipped, finished
 
 
