@@ -33,6 +33,7 @@
 #include "engine/passes/trace_any_pass.h"
 #include "engine/passes/trace_closest_pass.h"
 #include "engine/passes/trace_gather_pass.h"
+#include "engine/raysort/auto_sort_policy.h"
 #include "engine/raysort/ray_sort_key.h"
 #include "engine/raysort/ray_sorter.h"
 #include "engine/render/wavefront_renderer.h"
@@ -150,7 +151,7 @@ public:
         bool shadow = false;
         Buffer rays, count;
     };
-    void beginRender(uint32_t) override { queues_.clear(), done_ = false; }
+    void beginRender(uint32_t, uint64_t) override { queues_.clear(), done_ = false; }
     TraceOrder record(CommandRecorder& rec, const RayQueueView& q) override {
         if (done_ || q.bounce < kFirstBounce || q.bounce > kLastBounce) return {};
         Queue c;
@@ -382,7 +383,7 @@ private:
 
     // Sorts the queue once; returns the sort's GPU times (scope "sort" or "shadow_sort" and its steps).
     StageTimes sortOnce(RaySorter& sorter, HostQueue& queue, const scene::Scene& scene, bool shadow) {
-        sorter.beginRender(kLastBounce);
+        sorter.beginRender(kLastBounce, 1);
         sorter.record(rec_, queue.view(scene, shadow));
         StageTimes times;
         rec_.submitAndWait(&times);
@@ -515,12 +516,17 @@ private:
         settings.width = options_.quick ? 256 : 512;
         settings.height = options_.quick ? 192 : 384;
         settings.maxDepth = kLastBounce;
-        // The renderer's own batch size, and samples enough for three batches (auto tries sorting in the
-        // first, not in the second, and keeps one from the third on).
+        // The renderer's own batch size, and samples enough for three batches; auto's pairs render
+        // kAutoSortMinBatches, the shortest render in which it makes sorted trials (auto_sort_policy.h).
         settings.samplesPerPixel = 1024;  // any frame larger than one batch
         const uint64_t batch = WavefrontRenderer::batchPathsFor(ctx_, settings);
         const uint64_t pixels = uint64_t{settings.width} * settings.height;
-        settings.samplesPerPixel = static_cast<uint32_t>(std::max<uint64_t>(1, (3 * batch + pixels - 1) / pixels));
+        auto samplesFor = [&](uint64_t batches) {
+            return static_cast<uint32_t>(std::max<uint64_t>(1, (batches * batch + pixels - 1) / pixels));
+        };
+        settings.samplesPerPixel = samplesFor(3);
+        PathTracerSettings autoSettings = settings;
+        autoSettings.samplesPerPixel = samplesFor(kAutoSortMinBatches);
         scene::LoadOptions load;
         load.aspect = float(settings.width) / float(settings.height);
         const scene::Scene scene = scene::loadScene(file, load);
@@ -540,8 +546,9 @@ private:
         std::vector<std::vector<RenderRun>> runs(configs.size()), offRuns(configs.size());
         for (uint32_t round = 0; round < options_.timedRuns(); ++round)
             for (size_t c = 1; c < configs.size(); ++c) {
-                offRuns[c].push_back(renderOnce(renderer, scene, settings, nullptr));
-                runs[c].push_back(renderOnce(renderer, scene, settings, sorters[c].get()));
+                const PathTracerSettings& s = configs[c].settings->mode == RaySortMode::Auto ? autoSettings : settings;
+                offRuns[c].push_back(renderOnce(renderer, scene, s, nullptr));
+                runs[c].push_back(renderOnce(renderer, scene, s, sorters[c].get()));
             }
 
         const uint32_t rounds = options_.timedRuns();

@@ -12,6 +12,9 @@
 // measurements by the largest such bound. Before any sort has been measured, only the queue that traced
 // longest unsorted is tried: it has the most to gain, and its sort calibrates the bound for the others.
 // After a trial the queue keeps whichever was faster per ray: sort plus sorted trace, or unsorted trace.
+// A trial costs up to the sort's time (30-50 % of the queue's trace on lavapipe) in one batch, so it is made
+// only in renders of at least kAutoSortMinBatches batches, where that stays within a few per cent of the
+// frame: in a 4-batch frame the trials made auto 9-18 % slower than --sort off (docs/comparison.md).
 #include <algorithm>
 #include <vector>
 
@@ -24,6 +27,11 @@ struct MeasuredSortCost {
 
 // The largest share of a queue's unsorted traversal time that sorting may save on this device.
 inline constexpr double kAutoSortMaxTraceGain = 0.35;
+
+inline constexpr uint64_t kAutoSortMinBatches = 8;
+
+// Whether a render of `batches` batches is long enough to pay for auto's trials.
+inline bool autoSortTrialsAmortize(uint64_t batches) { return batches >= kAutoSortMinBatches; }
 
 // A lower bound of the time a sort of `rays` rays takes, from earlier sorts of this render (0 without any).
 inline double sortCostLowerBound(const std::vector<MeasuredSortCost>& measured, double rays) {

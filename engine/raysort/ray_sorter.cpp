@@ -144,6 +144,7 @@ struct RaySorter::Impl {
         enum class Choice { Undecided, Sort, Skip } choice = Choice::Undecided;
     };
     std::vector<MeasuredSortCost> sortCosts;  // auto: every timed sort of this render
+    uint64_t renderBatches = 0;               // the batches the render takes (beginRender)
     std::vector<QueueState> queues = std::vector<QueueState>(kStatSlots);
     bool anyLastSort = false;
     bool lastDirect = false;
@@ -181,10 +182,11 @@ KeyWidth RaySorter::keyWidth() const {
     return keyBits() <= 32 ? KeyWidth::Bits32 : KeyWidth::Bits64;
 }
 
-void RaySorter::beginRender(uint32_t maxDepth) {
+void RaySorter::beginRender(uint32_t maxDepth, uint64_t batches) {
     (void)maxDepth;
     for (Impl::QueueState& q : impl_->queues) q = Impl::QueueState{};
     impl_->sortCosts.clear();
+    impl_->renderBatches = batches;
     impl_->retired.clear();
 }
 
@@ -560,7 +562,7 @@ void RaySorter::planAutoTrials() {
         q.trialPlanned = false;
         if (q.choice != Choice::Undecided || q.skipTries == 0 || q.sortTries > 0) continue;
         const RaySortQueueReport& r = q.report;
-        if (r.timedUnsortedRays == 0) {
+        if (r.timedUnsortedRays == 0 || !autoSortTrialsAmortize(m.renderBatches)) {
             q.choice = Choice::Skip;
             continue;
         }

@@ -103,7 +103,7 @@ public:
     RaySorter(const RaySorter&) = delete;
     RaySorter& operator=(const RaySorter&) = delete;
 
-    void beginRender(uint32_t maxDepth) override;
+    void beginRender(uint32_t maxDepth, uint64_t batches) override;
     TraceOrder record(CommandRecorder& rec, const RayQueueView& queue) override;
     void batchFinished(const StageTimes* batchTimes) override;
 

@@ -52,8 +52,11 @@ class RayReorder {
 public:
     virtual ~RayReorder() = default;
     // Called at the start of every render() (the warm-up's too): what a reorder learns from measuring a
-    // render starts over. `maxDepth`: the render's last bounce.
-    virtual void beginRender(uint32_t maxDepth) { (void)maxDepth; }
+    // render starts over. `maxDepth`: the render's last bounce; `batches`: how many batches it takes.
+    virtual void beginRender(uint32_t maxDepth, uint64_t batches) {
+        (void)maxDepth;
+        (void)batches;
+    }
     // Records the reordering of `queue` into `rec` (its own timing scopes, e.g. "sort/hash"); the caller
     // puts a barrier after it and traces as the answer says. Called for every queue of every bounce,
     // whether it reorders it or not.

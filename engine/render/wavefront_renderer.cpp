@@ -363,7 +363,7 @@ PathTracerOutput WavefrontRenderer::render(const scene::Scene& scene, const Rgba
         rec.fill(fb.filmNormalDepth, 0);  // depth 0 = nothing hit yet (pt_accumulate)
     }
     rec.fill(fb.truncated, 0);
-    if (reorder_) reorder_->beginRender(settings.maxDepth);
+    if (reorder_) reorder_->beginRender(settings.maxDepth, (totalPaths + batch - 1) / batch);
     const auto renderStart = std::chrono::steady_clock::now();
     std::vector<uint32_t> counterWords(gpu::kPtCounterWords);
     for (uint64_t first = 0; first < totalPaths; first += batch) {

@@ -152,7 +152,7 @@ protected:
         view.stagePrefix = "test";
         view.traceStage = "test/trace";
         CommandRecorder rec(ctx());
-        sorter.beginRender(4);
+        sorter.beginRender(4, 1);
         const TraceOrder order = sorter.record(rec, view);
         rec.submitAndWait();
         sorter.batchFinished(nullptr);

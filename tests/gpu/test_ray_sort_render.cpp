@@ -65,7 +65,7 @@ TEST_F(RaySortRenderTest, EveryModeGivesTheImageOfNoSorting) {
     settings.samplesPerPixel = 4;
     settings.maxDepth = 4;
     settings.seed = 7;
-    settings.batchPaths = 24 * 24;  // 4 batches: auto traces unsorted, then tries sorting, then decides
+    settings.batchPaths = 24 * 12;  // 8 batches: auto traces unsorted, then tries sorting, then decides
     const RgbaImage reference = render(s, settings, nullptr);
 
     const Variant variants[] = {
@@ -96,13 +96,13 @@ TEST_F(RaySortRenderTest, EveryModeGivesTheImageOfNoSorting) {
             if (v.mode == RaySortMode::Auto) {
                 EXPECT_TRUE(r.decided) << v.name << ": bounce " << r.bounce << (r.shadow ? " shadow" : "");
                 EXPECT_GT(r.timedUnsortedRays, 0u);
-                EXPECT_LT(r.sortedBatches, 4u);
+                EXPECT_LT(r.sortedBatches, 8u);
                 if (r.sortedBatches > 0) {
                     EXPECT_GT(r.timedSortedRays, 0u);
                     ++triedQueues;
                 }
             } else {
-                EXPECT_EQ(r.sortedBatches, 4u) << v.name << ": bounce " << r.bounce << (r.shadow ? " shadow" : "");
+                EXPECT_EQ(r.sortedBatches, 8u) << v.name << ": bounce " << r.bounce << (r.shadow ? " shadow" : "");
             }
         }
         EXPECT_GE(queues, 8u) << v.name << ": extension and shadow queues of bounces 0-3";
@@ -117,6 +117,32 @@ TEST_F(RaySortRenderTest, EveryModeGivesTheImageOfNoSorting) {
             EXPECT_NE(times.find("pt/bounce1/shadow_sort/hash"), nullptr) << v.name;
         }
     }
+}
+
+// A render of fewer batches than kAutoSortMinBatches cannot amortize a sorted trial: auto traces every
+// queue unsorted and keeps it so, which is --sort off's work.
+TEST_F(RaySortRenderTest, AutoMakesNoTrialInAShortRender) {
+    const scene::Scene s = load(std::filesystem::path(RT_SOURCE_DIR) / "scenes" / "cornell_box.gltf");
+    PathTracerSettings settings;
+    settings.width = settings.height = 24;
+    settings.samplesPerPixel = 4;
+    settings.maxDepth = 3;
+    settings.batchPaths = 24 * 24;  // 4 batches
+    RaySortSettings rs;
+    rs.mode = RaySortMode::Auto;
+    RaySorter sorter(ctx(), rs);
+    StageTimes times;
+    render(s, settings, &sorter, &times);
+    uint32_t queues = 0;
+    for (const RaySortQueueReport& r : sorter.reports()) {
+        if (r.rays == 0 || r.bounce < rs.fromBounce) continue;
+        ++queues;
+        EXPECT_TRUE(r.decided) << "bounce " << r.bounce << (r.shadow ? " shadow" : "");
+        EXPECT_FALSE(r.decision);
+        EXPECT_EQ(r.sortedBatches, 0u);
+    }
+    EXPECT_GE(queues, 4u);
+    for (const StageStat& stage : times.stages()) EXPECT_FALSE(stage.name.ends_with("sort/hash")) << stage.name;
 }
 
 // Alpha-masked and transmissive materials take other paths through the trace kernels (the alpha hook) and

@@ -33,6 +33,12 @@ TEST(AutoSortPolicy, ATrialIsMadeOnlyWhereTheLargestGainCouldCoverTheSort) {
     EXPECT_FALSE(sortTrialCouldPay(measured, 0, 1e-3));
 }
 
+TEST(AutoSortPolicy, TrialsOnlyInRendersLongEnoughToAmortizeThem) {
+    EXPECT_FALSE(autoSortTrialsAmortize(1));
+    EXPECT_FALSE(autoSortTrialsAmortize(kAutoSortMinBatches - 1));
+    EXPECT_TRUE(autoSortTrialsAmortize(kAutoSortMinBatches));
+}
+
 TEST(AutoSortPolicy, TheDecisionComparesTimePerRay) {
     // Sort 10 ms + sorted trace 80 ms for 100K rays (0.9 us/ray) against 1.0 us/ray unsorted: sort.
     EXPECT_TRUE(sortPaid(10, 80, 100000, 50, 50000));
