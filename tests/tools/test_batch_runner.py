@@ -102,16 +102,16 @@ class HelpAndMatrixTest(unittest.TestCase):
         self.assertEqual(sorted(c.options["packet_size"] for c in packets), ["0", "16", "64"])
         self.assertTrue(all(c.options["sort"] == "gl" for c in packets))
         self.assertLessEqual(len([c for c in quick if c.kind == "render"]), 21 + 19)
-        # The groups that sort take several batches per frame (quick: 160 x 120 x 4 paths in four), and their
+        # The groups that sort take at least 8 batches per frame (auto's minimum for trials), and their
         # sorted cells are paired with unsorted runs that keep --batch-paths.
         for preset, groups, paths in (("quick", {"sorting", "sort-parameters", "packet-size"}, 160 * 120 * 4),
                                       ("full", {"sorting", "sort-parameters"}, 512 * 384 * 16)):
             cells = [c for c in matrix.load(preset).cells() if groups & set(c.groups)]
             self.assertTrue(cells)
-            self.assertTrue(all(paths // int(c.options["batch_paths"]) >= 4 for c in cells), preset)
+            self.assertTrue(all(paths // int(c.options["batch_paths"]) >= 8 for c in cells), preset)
             self.assertEqual({c.paired for c in cells}, {True, False})
             self.assertTrue(all(c.paired == (c.options["sort"] != "off") for c in cells))
-        self.assertEqual(160 * 120 * 4 // int(next(c for c in quick if "sorting" in c.groups).options["batch_paths"]), 4)
+        self.assertEqual(160 * 120 * 4 // int(next(c for c in quick if "sorting" in c.groups).options["batch_paths"]), 8)
         self.assertEqual(matrix.Cell("render", {"scene": CORNELL, "sort": "gl", "batch_paths": "19200"}).baseline_flags(
             ["--sort", "gl", "--sort-queues", "extension", "--sort-from-bounce", "1", "--sort-dir-bits", "0",
              "--batch-paths", "19200"]), ["--batch-paths", "19200"])
