@@ -1,8 +1,8 @@
 // rendertool-bench sort: what ray sorting (engine/raysort/ray_sorter.h, Garanzha and Loop 2010) costs and
 // buys, on this device.
 //
-// 1. The seed's cases, on each scene: primary rays (one per pixel, 1024 x 768; --quick 256 x 192) and
-//    soft-shadow rays (16 per primary hit towards points on an area light, the scene's emitters or the
+// 1. The seed's cases, on each scene, at the seed's 1024 x 768 (also with --quick): primary rays (one per
+//    pixel) and soft-shadow rays (16 per primary hit towards points on an area light, the scene's emitters or the
 //    stand-in of engine/trace/ray_sets.h). Each set is traced unsorted and, after the sorter's gl steps, in
 //    sorted order (gathered on the host, so the plain trace kernels run on both); runs alternate one by one,
 //    and the figure to trust is the median of the per-run ratios.
@@ -268,7 +268,7 @@ private:
     }
 
     void seedCases(const std::filesystem::path& file) {
-        const uint32_t width = options_.quick ? 256 : 1024, height = options_.quick ? 192 : 768;
+        const uint32_t width = 1024, height = 768;  // the seed's size: how scrambled and how large the sets are
         scene::LoadOptions load;
         load.aspect = float(width) / float(height);
         const scene::Scene scene = scene::loadScene(file, load);
