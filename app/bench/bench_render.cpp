@@ -64,23 +64,6 @@ std::vector<RenderCase> cases(bool quick) {
     return list;
 }
 
-// The z of mean(a - b) against its standard error over pixels, the largest over R, G, B.
-double meanDifferenceZ(const RgbaImage& a, const RgbaImage& b) {
-    const size_t pixels = static_cast<size_t>(a.width) * a.height;
-    double worst = 0;
-    for (int c = 0; c < 3; ++c) {
-        double sum = 0, sumSq = 0;
-        for (size_t p = 0; p < pixels; ++p) {
-            const double d = static_cast<double>(a.rgba[p * 4 + c]) - b.rgba[p * 4 + c];
-            sum += d;
-            sumSq += d * d;
-        }
-        const double n = static_cast<double>(pixels), mean = sum / n;
-        worst = std::max(worst, std::abs(mean) / std::sqrt(std::max(sumSq / n - mean * mean, 1e-30) / n));
-    }
-    return worst;
-}
-
 std::string shellQuote(const std::string& s) {
     std::string out = "'";
     for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);

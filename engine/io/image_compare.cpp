@@ -52,4 +52,23 @@ void imageMean(const RgbaImage& image, double rgb[3]) {
     }
 }
 
+double meanDifferenceZ(const RgbaImage& a, const RgbaImage& b) {
+    if (a.width != b.width || a.height != b.height || a.rgba.empty() || a.rgba.size() != b.rgba.size())
+        throw std::invalid_argument("meanDifferenceZ: the images differ in size or are empty");
+    const size_t pixels = static_cast<size_t>(a.width) * a.height;
+    double worst = 0;
+    for (int c = 0; c < 3; ++c) {
+        double sum = 0, sumSq = 0;
+        for (size_t p = 0; p < pixels; ++p) {
+            const double d = static_cast<double>(a.rgba[p * 4 + c]) - b.rgba[p * 4 + c];
+            sum += d;
+            sumSq += d * d;
+        }
+        const double n = static_cast<double>(pixels), mean = sum / n;
+        const double variance = std::max(sumSq / n - mean * mean, 1e-30);
+        worst = std::max(worst, std::abs(mean) / std::sqrt(variance / n));
+    }
+    return worst;
+}
+
 }  // namespace rt

@@ -31,4 +31,9 @@ ImageDifference compareImages(const RgbaImage& a, const RgbaImage& reference);
 // The image's mean per channel (R, G, B) over its finite values.
 void imageMean(const RgbaImage& image, double rgb[3]);
 
+// The largest over R, G and B of |mean(a - b)| over its standard error across pixels: how many standard
+// errors apart two renders' means are, for images whose pixels are independent estimates (a path tracer
+// keys its random numbers by pixel). Throws std::invalid_argument when the sizes differ or an image is empty.
+double meanDifferenceZ(const RgbaImage& a, const RgbaImage& b);
+
 }  // namespace rt

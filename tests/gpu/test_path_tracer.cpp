@@ -13,6 +13,7 @@
 #include <numbers>
 
 #include "engine/bvh/build_options.h"
+#include "engine/io/image_compare.h"
 #include "engine/render/wavefront_renderer.h"
 #include "engine/scene/gltf_loader.h"
 #include "engine/scene/scene.h"
@@ -83,25 +84,6 @@ double meanOf(const RgbaImage& image, int channel) {
     const size_t pixels = static_cast<size_t>(image.width) * image.height;
     for (size_t p = 0; p < pixels; ++p) sum += image.rgba[p * 4 + channel];
     return sum / static_cast<double>(pixels);
-}
-
-// z = mean(a - b) / its standard error over pixels (pixels are independent: their random numbers are
-// keyed by pixel), per channel; the largest |z|.
-double largestZ(const RgbaImage& a, const RgbaImage& b) {
-    const size_t pixels = static_cast<size_t>(a.width) * a.height;
-    double worst = 0;
-    for (int c = 0; c < 3; ++c) {
-        double sum = 0, sumSq = 0;
-        for (size_t p = 0; p < pixels; ++p) {
-            const double d = static_cast<double>(a.rgba[p * 4 + c]) - b.rgba[p * 4 + c];
-            sum += d;
-            sumSq += d * d;
-        }
-        const double n = static_cast<double>(pixels);
-        const double mean = sum / n, variance = std::max(sumSq / n - mean * mean, 1e-30);
-        worst = std::max(worst, std::abs(mean) / std::sqrt(variance / n));
-    }
-    return worst;
 }
 
 class PathTracerTest : public test::GpuTest {
@@ -201,12 +183,12 @@ TEST_F(PathTracerTest, LightSamplingAndBsdfSamplingAgreeWithinTheNoise) {
     settings.nextEventEstimation = false;
     settings.seed = 7;
     RgbaImage bsdfOnly = render(s, settings).beauty;
-    EXPECT_LT(largestZ(withNee, bsdfOnly), 4.0);
+    EXPECT_LT(meanDifferenceZ(withNee, bsdfOnly), 4.0);
     EXPECT_GT(meanOf(withNee, 0), 0.1);  // the scene is lit at all
     // And the test can see a bias: 3 % more light is outside the noise.
     RgbaImage brighter = withNee;
     for (float& v : brighter.rgba) v *= 1.03f;
-    EXPECT_GT(largestZ(brighter, bsdfOnly), 4.0);
+    EXPECT_GT(meanDifferenceZ(brighter, bsdfOnly), 4.0);
 }
 
 // An equirectangular map whose texels are all one radiance, importance-sampled through its CDFs, must
@@ -230,7 +212,7 @@ TEST_F(PathTracerTest, AConstantMapRendersAsTheConstantEnvironment) {
     map.rgba.assign(32 * 16 * 4, 1.0f);
     settings.seed = 3;
     RgbaImage sampled = render(s, settings, map).beauty;
-    EXPECT_LT(largestZ(constant, sampled), 4.0);
+    EXPECT_LT(meanDifferenceZ(constant, sampled), 4.0);
     EXPECT_NEAR(meanOf(constant, 1), meanOf(sampled, 1), 0.02 * meanOf(constant, 1));
 }
 

@@ -37,24 +37,6 @@ constexpr double kMaxMeanZ = 5.0;
 
 std::filesystem::path refDir() { return std::filesystem::path(RT_SOURCE_DIR) / "tests" / "image" / "refs"; }
 
-// The largest per-channel z of mean(result - reference) against its standard error over pixels.
-double meanDifferenceZ(const RgbaImage& a, const RgbaImage& b) {
-    const size_t pixels = static_cast<size_t>(a.width) * a.height;
-    double worst = 0;
-    for (int c = 0; c < 3; ++c) {
-        double sum = 0, sumSq = 0;
-        for (size_t p = 0; p < pixels; ++p) {
-            const double d = static_cast<double>(a.rgba[p * 4 + c]) - b.rgba[p * 4 + c];
-            sum += d;
-            sumSq += d * d;
-        }
-        const double n = static_cast<double>(pixels), mean = sum / n;
-        const double variance = std::max(sumSq / n - mean * mean, 1e-30);
-        worst = std::max(worst, std::abs(mean) / std::sqrt(variance / n));
-    }
-    return worst;
-}
-
 class ImageRegression : public test::GpuTest, public ::testing::WithParamInterface<ImageCase> {
 protected:
     RgbaImage render(const scene::Scene& s, uint32_t spp, uint32_t seed, const BuildOptions& bvh = {}) {
