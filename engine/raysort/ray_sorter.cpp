@@ -1,7 +1,6 @@
 #include "engine/raysort/ray_sorter.h"
 
 #include <algorithm>
-#include <cstdio>
 #include <optional>
 #include <stdexcept>
 
@@ -18,6 +17,7 @@
 #include "engine/prims/stream_compaction.h"
 #include "engine/raysort/auto_sort_policy.h"
 #include "engine/raysort/ray_sort_key.h"
+#include "engine/raysort/ray_sort_report.h"
 #include "engine/stats/stage_times.h"
 #include "engine/trace/ray_buffer.h"
 #include "engine/vk/buffer.h"
@@ -28,56 +28,6 @@
 #include "shaders/shared/trace.h"
 
 namespace rt {
-
-RaySortMode parseRaySortMode(std::string_view text) {
-    if (text == "off") return RaySortMode::Off;
-    if (text == "gl") return RaySortMode::Gl;
-    if (text == "direct") return RaySortMode::Direct;
-    if (text == "morton") return RaySortMode::Morton;
-    if (text == "auto") return RaySortMode::Auto;
-    throw std::invalid_argument("--sort must be off, gl, direct, morton or auto, not '" + std::string(text) +
-                                "'");
-}
-
-const char* raySortModeName(RaySortMode mode) {
-    switch (mode) {
-        case RaySortMode::Off:
-            return "off";
-        case RaySortMode::Gl:
-            return "gl";
-        case RaySortMode::Direct:
-            return "direct";
-        case RaySortMode::Morton:
-            return "morton";
-        case RaySortMode::Auto:
-            return "auto";
-    }
-    return "?";
-}
-
-uint32_t raySortMaxPacketSize() {
-    return gpu::kTraceWorkgroupSize;
-}
-
-void validate(const RaySortSettings& s) {
-    if (s.originBits > gpu::kRaySortMaxOriginBits)
-        throw std::invalid_argument("--sort-origin-bits must be at most " +
-                                    std::to_string(gpu::kRaySortMaxOriginBits) + ", not " +
-                                    std::to_string(s.originBits));
-    if (s.dirBits > gpu::kRaySortMaxDirBits)
-        throw std::invalid_argument("--sort-dir-bits must be at most " +
-                                    std::to_string(gpu::kRaySortMaxDirBits) + ", not " +
-                                    std::to_string(s.dirBits));
-    if (s.packetSize > raySortMaxPacketSize())
-        throw std::invalid_argument("--packet-size must be at most " +
-                                    std::to_string(raySortMaxPacketSize()) +
-                                    " (the trace stage's work-group), not " + std::to_string(s.packetSize));
-    if (!s.extensionQueue && !s.shadowQueue)
-        throw std::invalid_argument("--sort-queues must name extension, shadow or both");
-    if (s.fromBounce > gpu::kPtMaxDepth)
-        throw std::invalid_argument("--sort-from-bounce must be at most " + std::to_string(gpu::kPtMaxDepth) +
-                                    ", not " + std::to_string(s.fromBounce));
-}
 
 namespace {
 
@@ -90,6 +40,19 @@ VkDeviceSize argsOffset(uint32_t dispatch) {
 }
 VkDeviceSize orderOffset(bool permutation, bool packets) {
     return sizeof(gpu::RaySortTraceOrder) * VkDeviceSize{(permutation ? 2u : 0u) + (packets ? 1u : 0u)};
+}
+
+// One indirect dispatch of one invocation per counted element (the count at `countAddress`, at most
+// `capacity`) into the state buffer's args slot `dispatch`, then the barrier its users need.
+void recordDispatchArgs(CommandRecorder& rec, const RaySortArgsPass& args, VkDeviceAddress countAddress, uint32_t capacity,
+                        VkDeviceAddress stateAddress, uint32_t dispatch) {
+    gpu::RaySortArgsPush a{};
+    a.countAddress = countAddress;
+    a.maxCount = capacity;
+    a.argsA = stateAddress + argsOffset(dispatch);
+    a.groupSizeA = gpu::kRaySortWorkgroupSize;
+    args.record(rec, a);
+    rec.barrier();
 }
 
 // Everything sized by the queue capacity; replaced (never resized) when a larger queue comes.
@@ -351,13 +314,7 @@ TraceOrder RaySorter::record(CommandRecorder& rec, const RayQueueView& queue) {
         auto scope = rec.scope("compress");
         m.compaction.record(rec, b.heads, DeviceSpan(), CompactElement::Index, b.chunkBase, rays,
                             chunkCountAddress, b.scratch);
-        gpu::RaySortArgsPush a{};
-        a.countAddress = chunkCountAddress;
-        a.maxCount = capacity;
-        a.argsA = stateAddress + argsOffset(gpu::kRaySortArgsChunks);
-        a.groupSizeA = gpu::kRaySortWorkgroupSize;
-        m.args.record(rec, a);
-        rec.barrier();
+        recordDispatchArgs(rec, m.args, chunkCountAddress, capacity, stateAddress, gpu::kRaySortArgsChunks);
         gpu::RaySortChunksPush c{};
         c.chunkBase = b.chunkBase.address();
         c.keys = b.rayKeys.address();
@@ -430,13 +387,7 @@ TraceOrder RaySorter::record(CommandRecorder& rec, const RayQueueView& queue) {
             m.compaction.record(rec, b.runHeads, b.sortedSizes, CompactElement::Uint32, b.runStarts,
                                 runHeadCount, runCountAddress, b.scratch);
         }
-        gpu::RaySortArgsPush a{};
-        a.countAddress = runCountAddress;
-        a.maxCount = capacity;
-        a.argsA = stateAddress + argsOffset(gpu::kRaySortArgsRuns);
-        a.groupSizeA = gpu::kRaySortWorkgroupSize;
-        m.args.record(rec, a);
-        rec.barrier();
+        recordDispatchArgs(rec, m.args, runCountAddress, capacity, stateAddress, gpu::kRaySortArgsRuns);
         gpu::RaySortPacketsPush p{};
         p.runStarts = b.runStarts.address();
         p.packetsInRun = b.packetsInRun.address();
@@ -451,7 +402,7 @@ TraceOrder RaySorter::record(CommandRecorder& rec, const RayQueueView& queue) {
         m.scan.record(rec, b.packetsInRun, b.packetsInRun,
                       ElementCount::fromDevice(runCountAddress, capacity), ScanMode::Exclusive, b.scratch,
                       packetCountAddress);
-        a = gpu::RaySortArgsPush{};
+        gpu::RaySortArgsPush a{};
         a.countAddress = packetCountAddress;
         a.maxCount = capacity;
         a.argsA = stateAddress + argsOffset(gpu::kRaySortArgsPackets);
@@ -602,53 +553,11 @@ std::vector<RaySortQueueReport> RaySorter::reports() const {
 }
 
 std::vector<std::pair<std::string, double>> RaySorter::counters() const {
-    std::vector<std::pair<std::string, double>> out;
-    for (const RaySortQueueReport& r : reports()) {
-        const std::string prefix =
-            "sort/bounce" + std::to_string(r.bounce) + (r.shadow ? "/shadow" : "/extension");
-        out.emplace_back(prefix + "/decision", r.decision ? 1.0 : 0.0);
-        if (settings_.mode == RaySortMode::Auto) out.emplace_back(prefix + "/decided", r.decided ? 1.0 : 0.0);
-        out.emplace_back(prefix + "/rays", double(r.rays));
-        out.emplace_back(prefix + "/sorted_batches", double(r.sortedBatches));
-        if (r.sortedBatches == 0) continue;
-        out.emplace_back(prefix + "/chunks", double(r.chunks));
-        out.emplace_back(prefix + "/compression", r.compressionRatio());
-        if (settings_.packetSize > 0) out.emplace_back(prefix + "/packets", double(r.packets));
-        if (r.timedSortedRays > 0) {
-            out.emplace_back(prefix + "/sort_ns_per_ray", 1e6 * r.sortMs / double(r.timedSortedRays));
-            out.emplace_back(prefix + "/sorted_trace_ns_per_ray",
-                             1e6 * r.sortedTraceMs / double(r.timedSortedRays));
-        }
-        if (r.timedUnsortedRays > 0)
-            out.emplace_back(prefix + "/unsorted_trace_ns_per_ray",
-                             1e6 * r.unsortedTraceMs / double(r.timedUnsortedRays));
-    }
-    return out;
+    return raySortCounters(reports(), settings_);
 }
 
 std::string RaySorter::summary() const {
-    std::string text;
-    char line[256];
-    for (const RaySortQueueReport& r : reports()) {
-        if (r.sortedBatches == 0 && !r.decided) continue;
-        const char* decision = settings_.mode != RaySortMode::Auto ? (r.decision ? "sorted" : "kept")
-                               : r.decided ? (r.decision ? "auto: sort" : "auto: keep")
-                                           : "auto: undecided";
-        std::snprintf(line, sizeof line, "  bounce %u %-9s %-15s %llu rays, compression %.2f", r.bounce,
-                      r.shadow ? "shadow" : "extension", decision, static_cast<unsigned long long>(r.rays),
-                      r.compressionRatio());
-        text += line;
-        if (r.timedSortedRays > 0 && r.timedUnsortedRays > 0) {
-            const double sorted = (r.sortMs + r.sortedTraceMs) / double(r.timedSortedRays);
-            const double unsorted = r.unsortedTraceMs / double(r.timedUnsortedRays);
-            std::snprintf(line, sizeof line,
-                          ", sort + sorted trace %.1f ns/ray vs unsorted trace %.1f (x%.2f)", 1e6 * sorted,
-                          1e6 * unsorted, sorted / unsorted);
-            text += line;
-        }
-        text += "\n";
-    }
-    return text;
+    return raySortSummary(reports(), settings_);
 }
 
 const Buffer* RaySorter::lastKeys() const {
@@ -672,13 +581,6 @@ const Buffer& RaySorter::state() const {
     return impl_->state;
 }
 
-uint64_t RaySorter::bytesPerRay(const RaySortSettings& settings) {
-    const uint64_t keyBytes = raySortKeyBits(settings.originBits, settings.dirBits) <= 32 ? 4 : 8;
-    // Three key arrays, twelve uint arrays, the packets; the scratch of the largest primitive (the radix
-    // sort's histograms, well below one word per entry); the gather's copies of ray, slot and contribution.
-    const uint64_t gather = settings.orderUse == RayOrderUse::Gather ? sizeof(gpu::Ray) + 4 + 16 : 0;
-    return 3 * keyBytes + 12 * 4 + 8 + 4 + gather;
-}
 
 uint64_t RaySorter::deviceBytes() const {
     const Impl& m = *impl_;
