@@ -28,6 +28,8 @@
 #include <string>
 #include <vector>
 
+#include "app/bench/bench_queue_capture.h"
+#include "app/bench/bench_sort_configs.h"
 #include "engine/bvh/gpu_scene_geometry.h"
 #include "engine/bvh/lbvh_builder.h"
 #include "engine/passes/trace_any_pass.h"
@@ -77,105 +79,6 @@ Scramble scrambleOf(const std::vector<uint64_t>& keys, uint32_t keyBits) {
     s.keyDistance = distance / pairs / std::ldexp(1.0, int(keyBits));
     return s;
 }
-
-// The sorter configurations the path tracer is rendered with; `settings` empty: no sorter (the baseline).
-struct SortConfig {
-    std::string name;
-    std::optional<RaySortSettings> settings;
-};
-
-RaySortSettings sortSettings(RaySortMode mode, uint32_t packetSize = 0, RayOrderUse use = RayOrderUse::Permutation) {
-    RaySortSettings s;
-    s.mode = mode;
-    s.packetSize = packetSize;
-    s.orderUse = use;
-    return s;
-}
-
-// A configuration by name: "off", or a --sort mode followed by any of -o<origin bits>, -d<dir bits>,
-// -p<packet size>, -gather (e.g. "gl-o3-d1-p64"); what is not named is RaySortSettings' default.
-SortConfig parseConfig(const std::string& name) {
-    if (name == "off") return {name, std::nullopt};
-    size_t dash = name.find('-');
-    RaySortSettings s;
-    s.mode = parseRaySortMode(name.substr(0, dash));
-    while (dash != std::string::npos) {
-        const size_t next = name.find('-', dash + 1);
-        const std::string part = name.substr(dash + 1, next == std::string::npos ? std::string::npos : next - dash - 1);
-        dash = next;
-        if (part == "gather") {
-            s.orderUse = RayOrderUse::Gather;
-            continue;
-        }
-        if (part.size() < 2) throw std::invalid_argument("sort config '" + name + "': bad part '" + part + "'");
-        const auto value = static_cast<uint32_t>(std::stoul(part.substr(1)));
-        switch (part[0]) {
-            case 'o': s.originBits = value; break;
-            case 'd': s.dirBits = value; break;
-            case 'p': s.packetSize = value; break;
-            default: throw std::invalid_argument("sort config '" + name + "': bad part '" + part + "'");
-        }
-    }
-    validate(s);
-    return {name, s};
-}
-
-// The configurations rendered: $RENDERTOOL_BENCH_SORT_CONFIGS (comma-separated names as parseConfig reads
-// them; "off" is always first, the baseline), else the modes with their defaults and, without --quick, the
-// other ways of using the order.
-std::vector<SortConfig> renderConfigs(bool quick) {
-    std::vector<std::string> names = {"gl", "auto"};
-    if (!quick) names = {"gl", "auto", "gl-p64", "gl-p16", "gl-gather", "direct", "morton"};
-    if (const char* env = std::getenv("RENDERTOOL_BENCH_SORT_CONFIGS")) {
-        names.clear();
-        std::string list = env;
-        for (size_t start = 0; start < list.size();) {
-            size_t end = list.find(',', start);
-            if (end == std::string::npos) end = list.size();
-            if (end > start && list.substr(start, end - start) != "off") names.push_back(list.substr(start, end - start));
-            start = end + 1;
-        }
-    }
-    std::vector<SortConfig> configs = {parseConfig("off")};
-    for (const std::string& n : names) configs.push_back(parseConfig(n));
-    return configs;
-}
-
-// A RayReorder that only copies queues out (bounces kFirstBounce..kLastBounce, the first batch), for the
-// statistics runs.
-class QueueCapture final : public RayReorder {
-public:
-    explicit QueueCapture(const Context& ctx) : ctx_(ctx) {}
-    struct Queue {
-        uint32_t bounce = 0;
-        bool shadow = false;
-        Buffer rays, count;
-    };
-    void beginRender(uint32_t, uint64_t) override { queues_.clear(), done_ = false; }
-    TraceOrder record(CommandRecorder& rec, const RayQueueView& q) override {
-        if (done_ || q.bounce < kFirstBounce || q.bounce > kLastBounce) return {};
-        Queue c;
-        c.bounce = q.bounce;
-        c.shadow = q.shadow;
-        c.rays = Buffer(ctx_, uint64_t{q.capacity} * sizeof(gpu::Ray), MemoryUsage::DeviceLocal, "bench/captured");
-        c.count = Buffer(ctx_, 16, MemoryUsage::DeviceLocal, "bench/captured-count");
-        rec.copy(q.rays->buffer(), c.rays, c.rays.sizeBytes());
-        rec.copy(*q.counters, c.count, 4, uint64_t{q.countWord} * 4);
-        queues_.push_back(std::move(c));
-        return {};
-    }
-    void batchFinished(const StageTimes*) override { done_ = true; }
-    std::vector<gpu::Ray> rays(const Queue& q) const {
-        const uint32_t n = q.count.download<uint32_t>(1)[0];
-        return q.rays.download<gpu::Ray>(n);
-    }
-    const std::vector<Queue>& queues() const { return queues_; }
-
-private:
-    const Context& ctx_;
-    std::vector<Queue> queues_;
-    bool done_ = false;
-};
 
 // One render's per-bounce figures.
 struct BounceTimes {
@@ -238,13 +141,15 @@ private:
     // auto (gl with its defaults unless $RENDERTOOL_BENCH_SORT_CONFIGS says otherwise), through its
     // permutation (gathered on the host).
     RaySortSettings statisticsSettings() const {
-        for (const SortConfig& c : renderConfigs(options_.quick))
+        for (const SortConfig& c : sortBenchConfigs(options_.quick))
             if (c.settings && c.settings->mode != RaySortMode::Auto) {
                 RaySortSettings s = *c.settings;
                 s.orderUse = RayOrderUse::Permutation;
                 return s;
             }
-        return sortSettings(RaySortMode::Gl);
+        RaySortSettings gl;
+        gl.mode = RaySortMode::Gl;
+        return gl;
     }
 
     // ---- 1. the seed's cases -------------------------------------------------------------------------------
@@ -532,7 +437,7 @@ private:
         const scene::Scene scene = scene::loadScene(file, load);
         const std::string name = sceneName(file);
         WavefrontRenderer renderer(ctx_, BuildOptions{});
-        const std::vector<SortConfig> configs = renderConfigs(options_.quick);
+        const std::vector<SortConfig> configs = sortBenchConfigs(options_.quick);
         std::vector<std::unique_ptr<RaySorter>> sorters;
         for (const SortConfig& c : configs)
             sorters.push_back(c.settings ? std::make_unique<RaySorter>(ctx_, *c.settings) : nullptr);
@@ -617,7 +522,7 @@ private:
 
     void captureStatistics(WavefrontRenderer& renderer, const scene::Scene& scene, PathTracerSettings settings,
                            const std::string& name) {
-        QueueCapture capture(ctx_);  // the first batch's queues, as large as the timed renders'
+        QueueCapture capture(ctx_, kFirstBounce, kLastBounce);  // the first batch's queues, as large as the timed renders'
         renderer.setRayReorder(&capture);
         renderer.render(scene, {}, settings, nullptr, nullptr);
         renderer.setRayReorder(nullptr);
