@@ -264,9 +264,13 @@ class ReportTest(unittest.TestCase):
         self.assertEqual(self.row("Sorting", "cornell_box karras sort=gl", "0")[9:], ["1.10 [1.05–1.15]", "paired runs"])
         self.assertEqual(self.row("Sorting", "cornell_box karras sort=gl sort_from_bounce=1", "1")[3:10],
                          ["0.100", "1", "0.550", "0.450", "4.50", "yes", "0.650 [0.600–0.700]"])
-        # A bounce without a sort stage neither pays nor fails to: its ratio is the pair's drift.
-        self.assertEqual(self.row("Sorting", "cornell_box karras sort=gl sort_from_bounce=1", "0")[3:10],
-                         ["no sort stage", "2", "1.80", "0.200", "–", "–", "0.900 [0.900–0.900]"])
+        # A bounce without a sort stage neither pays nor fails to: its ratio is the pair's drift, so it has no
+        # row in the break-even table and Conclusions lists it as not counted.
+        sorting = self.section("Sorting", self.text)
+        self.assertFalse([line for line in sorting.splitlines()
+                          if line.startswith("| cornell_box karras sort=gl sort_from_bounce=1 | 0 |")])
+        self.assertIn("cornell_box karras sort=gl sort_from_bounce=1 bounce 0 0.900 [0.900–0.900]",
+                      self.section("Conclusions", self.text))
         # The whole frame: cell, unsorted, sorted, sorted / unsorted, unsorted from.
         self.assertEqual(self.row("Sorting", "cornell_box karras sort=gl")[1:],
                          ["15", "16.2", "1.08 [1.07–1.10]", "paired runs, 2 repetitions"])
@@ -384,12 +388,15 @@ class ReportTest(unittest.TestCase):
         self.assertEqual((karras[5], karras[6], karras[10]), ("97.2", "9", "fastest build"))
 
     def test_images_identical_and_different_across_sort_modes(self):
-        self.assertEqual(self.row("Image equality", "cornell_box", "sort=morton sort_origin_bits=12")[2], "yes")
+        # Identical cells are counted, only the others listed: morton's is identical, gl's is not.
+        images = self.section("Image equality", self.text)
+        self.assertIn("Across sort modes (each against the same cell unsorted): 3 of 4 cells identical; the others:", images)
+        self.assertNotIn("| cornell_box | sort=morton sort_origin_bits=12 |", images)
         # Per sorted cell, its repetitions against their paired unsorted runs: gl's pixels changed.
         self.assertIn("2 of 3 sorted cells gave the unsorted pixels in every repetition; a sort must never change "
                       "pixels", self.text)
         self.assertEqual(self.row("Image equality", "cornell_box", "karras sort=gl")[2:], ["no", "0 of 2"])
-        self.assertEqual(self.row("Image equality", "cornell_box", "karras sort=auto")[2:], ["yes", "2 of 2"])
+        self.assertNotIn("| cornell_box | karras sort=auto |", images)  # identical in both repetitions
         different = self.row("Image equality", "cornell_box", "sort=gl")
         self.assertEqual(different[2], "no")
         if APP and (APP / "rendertool-compare").exists():

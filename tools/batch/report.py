@@ -587,6 +587,8 @@ class Report:
             frame_rows.append([e.label, _fmt(e.frame_ms[0]), _fmt(e.frame_ms[1]), _frame_text(e),
                                f"{source}, {e.cell.reps} repetitions" if e.paired else f"{source} (not paired)"])
             for b in e.balances:
+                if b.cost is None:
+                    continue  # nothing sorted there: Conclusions lists these as not counted
                 rows.append([e.label, str(b.bounce), _fmt(b.rays),
                              _fmt(b.cost) if b.cost is not None else "no sort stage", _fmt(b.before), _fmt(b.after),
                              _fmt(b.saved), _fmt(b.saved / b.cost if b.cost else None),
@@ -909,8 +911,7 @@ class Report:
                     continue
                 rows.append(self.compare_row(c, base, self.sort_options(c)))
         if rows:
-            self.add("Across sort modes (each against the same cell unsorted):", "",
-                     _table(["scene", "cell", "identical", "RMSE", "rel. MSE", "max abs", "SSIM"], rows), "")
+            self.add_differing("Across sort modes (each against the same cell unsorted)", rows)
         else:
             why = self.r.skipped_reasons(lambda s: s["cell"].get("sort") not in (None, "off"))
             self.not_measured("across sort modes: " + (why or "no scene setting ran with more than one sort mode"))
@@ -926,8 +927,10 @@ class Report:
             self.add("Each sorted repetition against the unsorted run paired with it (the same command without "
                      f"sorting, just before it): {same} of {len(paired)} sorted cells gave the unsorted pixels in "
                      "every repetition" + ("." if same == len(paired) else
-                                           "; a sort must never change pixels, so the others are a bug.") , "",
-                     _table(["scene", "cell", "identical", "repetitions identical"], rows), "")
+                                           "; a sort must never change pixels, so the others are a bug:"), "")
+            if same != len(paired):
+                self.add(_table(["scene", "cell", "identical", "repetitions identical"],
+                                [row for row in rows if row[2] == "no"]), "")
         stable = [c for c in self.r.cells if len(set(c.hashes)) == 1]
         self.add(f"Across repetitions: {len(stable)} of {len(self.r.cells)} cells gave identical pixels in every "
                  "repetition (the same seed gives the same image)." +
@@ -944,9 +947,18 @@ class Report:
                 if base is not None and c is not base:
                     rows.append(self.compare_row(c, base, f"bvh={c.cell.get('bvh')} vs karras"))
         if rows:
-            self.add("Across builders (each against karras; different trees can break ties between equally "
-                     "near triangles differently, so small differences are expected):", "",
-                     _table(["scene", "cell", "identical", "RMSE", "rel. MSE", "max abs", "SSIM"], rows), "")
+            self.add_differing("Across builders (each against karras; different trees can break ties between "
+                               "equally near triangles differently, so small differences are expected)", rows)
+
+    def add_differing(self, what, rows):
+        """A comparison's identical cells as a count, the others as a table with their errors."""
+        differing = [row for row in rows if row[2] != "yes"]
+        text = f"{what}: {len(rows) - len(differing)} of {len(rows)} cells identical"
+        if not differing:
+            self.add(text + ".", "")
+            return
+        self.add(text + "; the others:", "",
+                 _table(["scene", "cell", "identical", "RMSE", "rel. MSE", "max abs", "SSIM"], differing), "")
 
     def compare_row(self, c, base, label):
         identical = c.hashes[0] == base.hashes[0]
