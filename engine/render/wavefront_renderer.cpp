@@ -366,6 +366,18 @@ PathTracerOutput WavefrontRenderer::render(const scene::Scene& scene, const Rgba
     if (reorder_) reorder_->beginRender(settings.maxDepth, (totalPaths + batch - 1) / batch);
     const auto renderStart = std::chrono::steady_clock::now();
     std::vector<uint32_t> counterWords(gpu::kPtCounterWords);
+    // The reorder's turn before a trace stage: the queue as it hands it over, then the barrier its order needs.
+    auto reorderQueue = [&](RayBuffer* rays, Buffer* slots, Buffer* payload, uint32_t countWord, uint32_t bounce,
+                            bool shadow, uint32_t traceWorkgroup, const std::string& bounceName) {
+        RayQueueView view{rays, slots, payload, &fb.counters, countWord, static_cast<uint32_t>(batch), bounce, shadow,
+                          scene.boundsMin, scene.boundsMax};
+        view.traceWorkgroupSize = traceWorkgroup;
+        view.stagePrefix = "pt/" + bounceName;
+        view.traceStage = view.stagePrefix + (shadow ? "/shadow" : "/extend");
+        TraceOrder order = reorder_->record(rec, view);
+        rec.barrier();
+        return order;
+    };
     for (uint64_t first = 0; first < totalPaths; first += batch) {
         throwIfInterrupted();
         const auto count = static_cast<uint32_t>(std::min(batch, totalPaths - first));
@@ -393,16 +405,9 @@ PathTracerOutput WavefrontRenderer::render(const scene::Scene& scene, const Rgba
                           pp.shade.workgroupSize());
                 rec.barrier();
                 TraceOrder extendOrder;
-                if (reorder_) {
-                    RayQueueView view{&fb.queueRays[current], &fb.queueSlots[current], nullptr, &fb.counters,
-                                      currentWord, static_cast<uint32_t>(batch), bounce, false, scene.boundsMin,
-                                      scene.boundsMax};
-                    view.traceWorkgroupSize = pp.extend.workgroupSize();
-                    view.stagePrefix = "pt/" + bounceName;
-                    view.traceStage = view.stagePrefix + "/extend";
-                    extendOrder = reorder_->record(rec, view);
-                    rec.barrier();
-                }
+                if (reorder_)
+                    extendOrder = reorderQueue(&fb.queueRays[current], &fb.queueSlots[current], nullptr, currentWord,
+                                               bounce, false, pp.extend.workgroupSize(), bounceName);
                 TraceLaunch extendLaunch;
                 extendLaunch.rays = &fb.queueRays[current];
                 extendLaunch.results = &fb.hits;
@@ -430,16 +435,10 @@ PathTracerOutput WavefrontRenderer::render(const scene::Scene& scene, const Rgba
                 }
                 rec.barrier();
                 TraceOrder shadowOrder;
-                if (reorder_) {
-                    RayQueueView view{&fb.shadowRays, &fb.shadowSlots, &fb.shadowContribution, &fb.counters,
-                                      gpu::kPtCounterShadow, static_cast<uint32_t>(batch), bounce, true, scene.boundsMin,
-                                      scene.boundsMax};
-                    view.traceWorkgroupSize = pp.shadow.workgroupSize();
-                    view.stagePrefix = "pt/" + bounceName;
-                    view.traceStage = view.stagePrefix + "/shadow";
-                    shadowOrder = reorder_->record(rec, view);
-                    rec.barrier();
-                }
+                if (reorder_)
+                    shadowOrder = reorderQueue(&fb.shadowRays, &fb.shadowSlots, &fb.shadowContribution,
+                                               gpu::kPtCounterShadow, bounce, true, pp.shadow.workgroupSize(),
+                                               bounceName);
                 TraceLaunch shadowLaunch;
                 shadowLaunch.rays = &fb.shadowRays;
                 shadowLaunch.results = &fb.counters;
